@@ -6,6 +6,7 @@ Prints wall time, per-run time, load average and, with ``--compare``, the speed-
 to 2 workers (the study is run once per worker count, each time from scratch).
 
     python benchmarks/study_spd.py                         # full study, ~50 min here
+    python benchmarks/study_spd.py --workers 1 --out-dir studies/spd   # and keep it
     python benchmarks/study_spd.py --cars 1 --cases 1,3 --rates 0,0.4,0.8 --compare
     python benchmarks/study_spd.py --cars 1 --set track.model=none --compare
 
@@ -35,15 +36,25 @@ def _settings(items: list[str]) -> dict:
     return out
 
 
-def _once(plan, workers: int, use_dask: bool) -> tuple[float, list[float]]:
-    with tempfile.TemporaryDirectory(prefix="study-bench-") as out:
-        t0 = time.perf_counter()
-        report = run_study(plan, out, workers=workers, use_dask=use_dask)
-        wall = time.perf_counter() - t0
-        if report.outcome.failed:
-            raise SystemExit(f"failed cases: {report.outcome.failed}")
-        per_run = [e["wall_s"] for e in read_log(out) if e["status"] == "computed"]
+def _timed(plan, out, workers: int, use_dask: bool) -> tuple[float, list[float]]:
+    t0 = time.perf_counter()
+    report = run_study(plan, out, workers=workers, use_dask=use_dask)
+    wall = time.perf_counter() - t0
+    if report.outcome.failed:
+        raise SystemExit(f"failed cases: {report.outcome.failed}")
+    per_run = [e["wall_s"] for e in read_log(out) if e["status"] == "computed"]
     return wall, per_run
+
+
+def _once(plan, workers: int, use_dask: bool, keep: str | None) -> tuple[float, list[float]]:
+    if keep is not None:
+        # Keep the study folder (its results are the study itself); it must start empty so
+        # that nothing is cached and the time is that of a full computation.
+        if os.path.exists(keep) and os.listdir(keep):
+            raise SystemExit(f"--out-dir {keep} is not empty: the timing would use its cache")
+        return _timed(plan, keep, workers, use_dask)
+    with tempfile.TemporaryDirectory(prefix="study-bench-") as out:
+        return _timed(plan, out, workers, use_dask)
 
 
 def main() -> None:
@@ -55,6 +66,9 @@ def main() -> None:
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--compare", action="store_true", help="also run on 1 worker")
     parser.add_argument("--serial", action="store_true", help="also run without Dask")
+    parser.add_argument(
+        "--out-dir", default=None, help="keep the first variant's study folder here (must be empty)"
+    )
     args = parser.parse_args()
     overrides = _settings(args.set)
     if args.cars is not None:
@@ -75,8 +89,9 @@ def main() -> None:
     if args.serial:
         variants.append(("serial", 1))
     walls = {}
-    for kind, workers in variants:
-        wall, per_run = _once(plan, workers, use_dask=kind == "dask")
+    for i, (kind, workers) in enumerate(variants):
+        keep = args.out_dir if i == 0 else None
+        wall, per_run = _once(plan, workers, use_dask=kind == "dask", keep=keep)
         walls[(kind, workers)] = wall
         print(
             f"{kind} {workers} worker(s): wall {wall:.1f} s, {wall / n_runs:.2f} s per run "

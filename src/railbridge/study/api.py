@@ -76,6 +76,7 @@ def run_study(
     use_dask: bool = True,
     on_start: Callable[[int, int], None] | None = None,
     on_done: Callable[[str], None] | None = None,
+    cases_dir: str | Path | None = None,
 ) -> StudyReport:
     """Compute the missing cases of ``plan`` into ``out_dir`` and write the study outputs.
 
@@ -90,8 +91,9 @@ def run_study(
         use_dask=use_dask,
         on_start=on_start,
         on_done=on_done,
+        cases_dir=cases_dir,
     )
     if len(outcome.failed) == len(plan.unique_hashes):
         return StudyReport(outcome, None, ())
-    combined = combine_study(plan, out_dir)
+    combined = combine_study(plan, out_dir, cases_dir)
     return StudyReport(outcome, combined, tuple(write_study_outputs(combined, out_dir)))

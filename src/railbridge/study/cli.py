@@ -106,6 +106,13 @@ def _common_options(func: Callable[..., Any]) -> Callable[..., Any]:
             help="Study folder [default: railbridge-study-<name>].",
         ),
         click.option(
+            "--cases-dir",
+            type=click.Path(file_okay=False, path_type=Path),
+            default=None,
+            help="Folder of the per-case result files [default: OUT_DIR/cases]; share one "
+            "between studies so that their common cases run once.",
+        ),
+        click.option(
             "--workers",
             type=click.IntRange(1, 512),
             default=2,
@@ -215,6 +222,7 @@ def _execute(
     *,
     source: str,
     out_dir: Path | None,
+    cases_dir: Path | None,
     workers: int,
     scheduler: str | None,
     no_dask: bool,
@@ -222,24 +230,26 @@ def _execute(
     quiet: bool,
 ) -> None:
     """Plan, (list or) run, combine, write; report failed cases; exit 1 if any failed."""
-    from railbridge.study.execute import case_path
+    from railbridge.study.execute import case_path, cases_folder
     from railbridge.study.plan import plan_study
 
     if scheduler is not None and no_dask:
         raise InputError("--scheduler and --no-dask exclude each other")
     out_dir = out_dir or Path(f"railbridge-study-{spec.name}")
+    folder = cases_folder(out_dir, cases_dir)
     plan = plan_study(spec, source=source)
     n_unique = len(plan.unique_hashes)
     click.echo(
-        f"study {spec.name}: {len(plan.cases)} cases, {n_unique} unique runs, folder {out_dir}",
+        f"study {spec.name}: {len(plan.cases)} cases, {n_unique} unique runs, folder {out_dir}"
+        + (f", case files in {folder}" if cases_dir is not None else ""),
         err=True,
     )
     if dry_run:
         for case in plan.cases:
-            done = "done" if case_path(out_dir, case.hash).exists() else "todo"
+            done = "done" if case_path(folder, case.hash).exists() else "todo"
             click.echo(f"{case.index + 1:4d}  {case.hash[:12]}  {done}  {case.label}")
         return
-    report = _run_with_progress(plan, out_dir, workers, scheduler, no_dask, quiet)
+    report = _run_with_progress(plan, out_dir, folder, workers, scheduler, no_dask, quiet)
     outcome = report.outcome
     click.echo(
         f"{len(outcome.with_status('cached'))} cached, "
@@ -254,13 +264,19 @@ def _execute(
     if outcome.failed:
         fail(
             f"{len(outcome.failed)} of {n_unique} runs failed (errors in "
-            f"{out_dir / 'cases'}/*.failed.txt); re-run the same command to retry them",
+            f"{folder}/*.failed.txt); re-run the same command to retry them",
             EXIT_FAILURE,
         )
 
 
 def _run_with_progress(
-    plan: Any, out_dir: Path, workers: int, scheduler: str | None, no_dask: bool, quiet: bool
+    plan: Any,
+    out_dir: Path,
+    cases_dir: Path,
+    workers: int,
+    scheduler: str | None,
+    no_dask: bool,
+    quiet: bool,
 ) -> Any:
     from rich.console import Console
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
@@ -292,4 +308,5 @@ def _run_with_progress(
             use_dask=not no_dask,
             on_start=on_start,
             on_done=on_done,
+            cases_dir=cases_dir,
         )

@@ -17,7 +17,7 @@ import xarray as xr
 from railbridge import __version__
 from railbridge.outputs import atomic_path
 from railbridge.params import scenario_to_toml
-from railbridge.study.execute import case_path, failed_path
+from railbridge.study.execute import case_path, cases_folder, failed_path
 from railbridge.study.plan import StudyPlan, code_fingerprint, coordinate_name
 
 __all__ = ["combine_study", "lateral_acceleration_summary", "write_combined"]
@@ -69,8 +69,12 @@ def _stack(arrays: list[np.ndarray | None], template: np.ndarray) -> np.ndarray:
     return np.stack([filler if a is None else a for a in arrays])
 
 
-def combine_study(plan: StudyPlan, out_dir: str | Path) -> xr.Dataset:
-    """Read every case file of ``plan`` from ``out_dir`` and combine them along ``case``.
+def combine_study(
+    plan: StudyPlan, out_dir: str | Path, cases_dir: str | Path | None = None
+) -> xr.Dataset:
+    """Read every case file of ``plan`` from its case folder and combine them along ``case``.
+
+    The case folder is ``cases_dir``, or ``out_dir/cases`` by default.
 
     A case without a result file is marked failed (its error read from its
     ``<hash>.failed.txt``, or "not computed"). Histories (``plan.spec.histories``) are kept
@@ -82,16 +86,16 @@ def combine_study(plan: StudyPlan, out_dir: str | Path) -> xr.Dataset:
     ValueError
         No case has a result.
     """
-    out_dir = Path(out_dir)
+    folder = cases_folder(out_dir, cases_dir)
     results: dict[str, xr.Dataset | None] = {}
     errors: dict[str, str] = {}
     for digest in plan.unique_hashes:
-        path = case_path(out_dir, digest)
+        path = case_path(folder, digest)
         if path.exists():
             results[digest] = _read_needed(path, plan.spec.histories)
         else:
             results[digest] = None
-            fail = failed_path(out_dir, digest)
+            fail = failed_path(folder, digest)
             errors[digest] = fail.read_text("utf-8").strip() if fail.exists() else "not computed"
     done = [ds for ds in results.values() if ds is not None]
     if not done:

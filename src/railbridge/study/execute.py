@@ -41,6 +41,7 @@ __all__ = [
     "CaseRun",
     "StudyOutcome",
     "case_path",
+    "cases_folder",
     "compute_case",
     "failed_path",
     "read_log",
@@ -87,14 +88,22 @@ class StudyOutcome:
         return {h: o.error or "" for h, o in self.outcomes.items() if o.status == "failed"}
 
 
-def case_path(out_dir: Path, digest: str) -> Path:
-    """Result file of the case with hash ``digest``."""
-    return Path(out_dir) / "cases" / f"{digest}.nc"
+def cases_folder(out_dir: str | Path, cases_dir: str | Path | None = None) -> Path:
+    """Folder of the per-case result files: ``cases_dir``, or ``out_dir/cases`` by default.
+
+    Several studies may share one folder: a case (hash) common to them then runs once.
+    """
+    return Path(cases_dir) if cases_dir is not None else Path(out_dir) / "cases"
 
 
-def failed_path(out_dir: Path, digest: str) -> Path:
-    """Error file of a failed case."""
-    return Path(out_dir) / "cases" / f"{digest}.failed.txt"
+def case_path(cases_dir: str | Path, digest: str) -> Path:
+    """Result file of the case with hash ``digest`` in the case folder ``cases_dir``."""
+    return Path(cases_dir) / f"{digest}.nc"
+
+
+def failed_path(cases_dir: str | Path, digest: str) -> Path:
+    """Error file of a failed case in the case folder ``cases_dir``."""
+    return Path(cases_dir) / f"{digest}.failed.txt"
 
 
 def _one_line(exc: BaseException) -> str:
@@ -150,9 +159,11 @@ def _append_line(path: Path, line: str) -> None:
 class _Recorder:
     """Writes each finished case at once and appends to the study log."""
 
-    def __init__(self, plan: StudyPlan, out_dir: Path, on_done: Callable[[str], None]):
+    def __init__(
+        self, plan: StudyPlan, out_dir: Path, cases_dir: Path, on_done: Callable[[str], None]
+    ):
         self.plan = plan
-        self.out_dir = out_dir
+        self.cases_dir = cases_dir
         self.on_done = on_done
         self.outcomes: dict[str, CaseOutcome] = {}
         self.log = out_dir / "study_log.jsonl"
@@ -179,14 +190,14 @@ class _Recorder:
             assert isinstance(payload, xr.Dataset)
             payload.attrs["study_case_hash"] = digest
             try:
-                write_result(payload, case_path(self.out_dir, digest))
+                write_result(payload, case_path(self.cases_dir, digest))
             except (OSError, ValueError) as exc:
                 ok, payload = False, f"cannot write result: {_one_line(exc)}"
         if ok:
-            failed_path(self.out_dir, digest).unlink(missing_ok=True)
+            failed_path(self.cases_dir, digest).unlink(missing_ok=True)
             outcome = CaseOutcome(digest, "computed", run.wall_s, worker=run.worker)
         else:
-            with atomic_path(failed_path(self.out_dir, digest)) as tmp:
+            with atomic_path(failed_path(self.cases_dir, digest)) as tmp:
                 tmp.write_text(f"{payload}\n", encoding="utf-8")
             outcome = CaseOutcome(digest, "failed", run.wall_s, str(payload), run.worker)
         self.outcomes[digest] = outcome
@@ -264,8 +275,9 @@ def run_cases(
     use_dask: bool = True,
     on_start: Callable[[int, int], None] | None = None,
     on_done: Callable[[str], None] | None = None,
+    cases_dir: str | Path | None = None,
 ) -> StudyOutcome:
-    """Compute every case of ``plan`` that has no result file in ``out_dir`` yet.
+    """Compute every case of ``plan`` that has no result file in the case folder yet.
 
     Parameters
     ----------
@@ -279,13 +291,18 @@ def run_cases(
         Called once with (number of unique cases, number already cached).
     on_done
         Called with the hash of each case as it finishes (computed or failed).
+    cases_dir
+        Folder of the per-case result files (default ``out_dir/cases``), see
+        :func:`cases_folder`.
     """
     out_dir = Path(out_dir)
-    (out_dir / "cases").mkdir(parents=True, exist_ok=True)
-    rec = _Recorder(plan, out_dir, on_done or (lambda _digest: None))
+    folder = cases_folder(out_dir, cases_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    folder.mkdir(parents=True, exist_ok=True)
+    rec = _Recorder(plan, out_dir, folder, on_done or (lambda _digest: None))
     todo = []
     for digest in plan.unique_hashes:
-        if case_path(out_dir, digest).exists():
+        if case_path(folder, digest).exists():
             rec.cached(digest)
         else:
             todo.append(digest)

@@ -73,3 +73,22 @@ def test_sweep_subcommand_and_bare_file_are_the_same(tmp_path):
     b = _run(["study", "sweep", str(sweep), "--dry-run"])
     assert a.exit_code == b.exit_code == 0 and a.stdout == b.stdout
     assert "train_speed_km_per_h=300" in a.stdout
+
+
+def test_dry_run_marks_cases_found_in_a_shared_case_folder(tmp_path, monkeypatch):
+    from railbridge.study import plan_study, spd_spec
+    from railbridge.study.execute import case_path
+
+    monkeypatch.chdir(tmp_path)
+    shared = tmp_path / "shared"
+    shared.mkdir()
+    intact = plan_study(spd_spec(cases=(2,), rates=(0.0,))).unique_hashes[0]
+    case_path(shared, intact).write_bytes(b"trusted")
+    result = _run(
+        ["study", "mpd", "--cases", "2,3", "--rates", "0,0.5", "--dry-run", "--cases-dir", "shared"]
+    )
+    assert result.exit_code == 0
+    assert "case files in shared" in result.stderr
+    status = [line.split()[2] for line in result.stdout.splitlines()]
+    assert status == ["done", "todo", "todo", "todo"]  # (0, 0) is the intact case
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["shared"]

@@ -162,7 +162,7 @@ def test_killed_study_recomputes_only_the_missing_cases(tmp_path):
     report = run_study(plan, out, use_dask=False)
     assert set(report.outcome.with_status("cached")) == done_before
     assert set(report.outcome.with_status("computed")) == everything - done_before
-    assert all(case_path(out, h).exists() for h in everything)
+    assert all(case_path(out / "cases", h).exists() for h in everything)
     assert list(report.combined.case_status.values) == ["ok"] * 5
 
     # a finished study re-run computes nothing
@@ -198,7 +198,7 @@ def test_a_failing_case_is_listed_and_does_not_stop_the_others(tmp_path):
         "InputError" in report.outcome.failed[bad] and "time_step_s" in report.outcome.failed[bad]
     )
     assert len(report.outcome.with_status("computed")) == 2
-    assert "time_step_s" in failed_path(tmp_path / "out", bad).read_text()
+    assert "time_step_s" in failed_path(tmp_path / "out" / "cases", bad).read_text()
     combined = report.combined
     assert list(combined.case_status.values) == ["ok", "failed", "ok"]
     assert np.isnan(combined.max_midspan_vertical_displacement.values[1])
