@@ -23,6 +23,8 @@ from railbridge.study.report import (
     case_summary,
     is_mpd,
     is_spd,
+    sensitivity,
+    sensitivity_markdown,
     table4,
     table4_markdown,
     write_csv,
@@ -46,8 +48,9 @@ class StudyReport:
 def write_study_outputs(combined: xr.Dataset, out_dir: str | Path) -> list[Path]:
     """Write the combined NetCDF, the case summary and, where they apply, Table 4 and figures.
 
-    Table 4 (CSV + Markdown) and Fig 14 need a single-point study; the heat maps of
-    Figs 15-16 need a two-case rate grid.
+    Table 4 (CSV + Markdown) and Fig 14 need a single-point study; the sensitivity table
+    (relative change against the intact case) needs damage-rate coordinates and a finished
+    intact case; the heat maps of Figs 15-16 need a two-case rate grid.
     """
     out_dir = Path(out_dir)
     paths = [
@@ -61,10 +64,24 @@ def write_study_outputs(combined: xr.Dataset, out_dir: str | Path) -> list[Path]
             write_text(table4_markdown(table), out_dir / "table4.md"),
             plot_spd(combined, out_dir),
         ]
+    if _has_intact(combined):
+        changes = sensitivity(combined)
+        paths += [
+            write_csv(changes, out_dir / "sensitivity.csv"),
+            write_text(sensitivity_markdown(combined, changes), out_dir / "sensitivity.md"),
+        ]
     mpd = is_mpd(combined)
     if mpd:
         paths.append(plot_mpd(combined, out_dir, mpd))
     return paths
+
+
+def _has_intact(combined: xr.Dataset) -> bool:
+    try:
+        sensitivity(combined)
+    except ValueError:
+        return False
+    return True
 
 
 def run_study(

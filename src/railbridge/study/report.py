@@ -17,10 +17,13 @@ from railbridge.indices import STANDARD_GRAVITY
 from railbridge.outputs import atomic_path
 
 __all__ = [
+    "SENSITIVITY_INDICATORS",
     "TABLE4_INDICATORS",
     "case_summary",
     "is_mpd",
     "is_spd",
+    "sensitivity",
+    "sensitivity_markdown",
     "table4",
     "table4_markdown",
     "write_csv",
@@ -40,6 +43,19 @@ TABLE4_INDICATORS: tuple[tuple[str, str, str, float], ...] = (
     ("max_wheelset_lateral_force", "wheelset lateral force", "kN", 1e-3),
 )
 _META = ("case_label", "case_hash", "case_status", "case_error")
+
+#: Indicators of the sensitivity table, bridge first: (variable, short column name).
+SENSITIVITY_INDICATORS: tuple[tuple[str, str], ...] = (
+    ("max_midspan_vertical_displacement", "vert. disp."),
+    ("max_midspan_vertical_acceleration", "vert. acc."),
+    ("max_midspan_lateral_displacement", "lat. disp."),
+    ("max_midspan_lateral_acceleration", "lat. acc."),
+    ("max_derailment_factor", "Q/P"),
+    ("max_wheel_unloading_rate", "ΔP/P"),
+    ("max_carbody_vertical_acceleration", "carbody vert."),
+    ("max_carbody_lateral_acceleration", "carbody lat."),
+    ("max_wheelset_lateral_force", "H"),
+)
 
 
 def _parameter_coords(ds: xr.Dataset) -> list[str]:
@@ -102,6 +118,81 @@ def table4(ds: xr.Dataset) -> pd.DataFrame:
                 row[f"rate_{rate:g}"] = float(values[0]) * scale if values.size else math.nan
             rows.append(row)
     return pd.DataFrame(rows)
+
+
+def _rate_coords(ds: xr.Dataset) -> list[str]:
+    return [p for p in _parameter_coords(ds) if p == "damage_rate" or p.startswith("rate_case")]
+
+
+def sensitivity(ds: xr.Dataset) -> pd.DataFrame:
+    """Relative change of every indicator against the intact case, one row per case.
+
+    .. math:: \\delta = (y_\\text{case} - y_\\text{intact}) / y_\\text{intact}
+
+    The intact case is the one whose damage rates (``damage_rate`` or every
+    ``rate_case<N>``) are all 0; the seed's conclusions (§5.2-5.3) are statements about the
+    sign and size of these changes. Columns: the case parameters, then one column per
+    indicator of :data:`SENSITIVITY_INDICATORS` present in ``ds`` (NaN for a failed case).
+
+    Raises
+    ------
+    ValueError
+        ``ds`` has no damage-rate coordinate, or no finished case with all rates 0.
+    """
+    rates = _rate_coords(ds)
+    if not rates:
+        raise ValueError("a sensitivity table needs damage-rate coordinates")
+    intact_mask = np.logical_and.reduce([ds[r].values == 0.0 for r in rates])
+    intact_mask &= ds.case_status.values == "ok"
+    if not intact_mask.any():
+        raise ValueError("no finished intact case (all damage rates 0) in the study")
+    intact = int(np.flatnonzero(intact_mask)[0])
+    params = _parameter_coords(ds)
+    data: dict[str, np.ndarray] = {name: ds[name].values for name in params}
+    for var, _ in SENSITIVITY_INDICATORS:
+        if var in ds:
+            values = np.asarray(ds[var].values, dtype=float)
+            data[var] = values / values[intact] - 1.0
+    return pd.DataFrame(data)
+
+
+def sensitivity_markdown(ds: xr.Dataset, table: pd.DataFrame) -> str:
+    """The sensitivity table in per cent, with the intact values in the first row.
+
+    For a single-point study only the highest damage rate is shown (one row per damage case);
+    otherwise every damaged case is.
+    """
+    rates = _rate_coords(ds)
+    present = [(v, name) for v, name in SENSITIVITY_INDICATORS if v in table.columns]
+    params = [p for p in _parameter_coords(ds) if p in table.columns]
+    damaged = np.logical_or.reduce([table[r].to_numpy() > 0.0 for r in rates])
+    rows = table[damaged]
+    if is_spd(ds):
+        rows = rows[rows["damage_rate"] == rows["damage_rate"].max()]
+    intact = int(np.flatnonzero(~damaged & (ds.case_status.values == "ok"))[0])
+    headers = [*params, *(name for _, name in present)]
+    lines = ["| " + " | ".join(headers) + " |", "|" + "---|" * len(headers)]
+    intact_cells = [
+        _si(float(ds[v].values[intact]), ds[v].attrs.get("units", "")) for v, _ in present
+    ]
+    lines.append(
+        "| " + " | ".join(["intact value", *[""] * (len(params) - 1), *intact_cells]) + " |"
+    )
+    for _, row in rows.iterrows():
+        cells = [f"{row[p]:g}" if _is_num(row[p]) else str(row[p]) for p in params]
+        cells += [
+            "failed" if not np.isfinite(row[v]) else f"{100 * row[v]:+.1f} %" for v, _ in present
+        ]
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def _is_num(value: object) -> bool:
+    return isinstance(value, int | float | np.integer | np.floating)
+
+
+def _si(value: float, units: str) -> str:
+    return f"{value:.4g} {units}".strip()
 
 
 def table4_markdown(table: pd.DataFrame, *, digits: int = 5) -> str:

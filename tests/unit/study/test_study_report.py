@@ -8,7 +8,15 @@ import xarray as xr
 
 from railbridge.indices import STANDARD_GRAVITY
 from railbridge.study.figures import plot_mpd, plot_spd
-from railbridge.study.report import case_summary, is_mpd, is_spd, table4, table4_markdown
+from railbridge.study.report import (
+    case_summary,
+    is_mpd,
+    is_spd,
+    sensitivity,
+    sensitivity_markdown,
+    table4,
+    table4_markdown,
+)
 
 _VARS = (
     "max_derailment_factor",
@@ -101,3 +109,28 @@ def test_figures_are_written(tmp_path):
         assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert mpd.name == "mpd_case2_case7_bridge.png"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["fig14_spd_bridge.png", mpd.name]
+
+
+def test_sensitivity_is_the_relative_change_against_the_intact_case():
+    ds = _spd()
+    # one intact run shared by every case (as the hash-keyed cache makes it), value 0.5
+    intact = ds.damage_rate.values == 0.0
+    ds["max_midspan_vertical_displacement"].values[intact] = 0.5
+    k = int(np.flatnonzero((ds.damage_case.values == 7) & (ds.damage_rate.values == 0.4))[0])
+    ds["max_midspan_vertical_displacement"].values[k] = 0.4
+    table = sensitivity(ds)
+    assert table["max_midspan_vertical_displacement"][k] == pytest.approx(-0.2, rel=1e-12)
+    assert (table["max_midspan_vertical_displacement"][intact] == 0.0).all()
+    md = sensitivity_markdown(ds, table).splitlines()
+    assert md[0].startswith("| damage_case | damage_rate | vert. disp. |")
+    assert md[2].startswith("| intact value |  | 0.5 1 |")
+    assert len(md) == 3 + 3  # header, rule, intact, one row per case at the top rate
+    assert "| 7 | 0.4 | -20.0 % |" in md[-1]
+
+
+def test_sensitivity_of_a_grid_needs_its_all_zero_case():
+    mpd = _combined({"rate_case2": [0.0, 0.0, 0.4, 0.4], "rate_case3": [0.0, 0.4, 0.0, 0.4]})
+    assert len(sensitivity_markdown(mpd, sensitivity(mpd)).splitlines()) == 3 + 3
+    no_intact = _combined({"rate_case2": [0.4, 0.4], "rate_case3": [0.2, 0.4]})
+    with pytest.raises(ValueError, match="no finished intact case"):
+        sensitivity(no_intact)
