@@ -192,7 +192,8 @@ def _is_num(value: object) -> bool:
 
 
 def _si(value: float, units: str) -> str:
-    return f"{value:.4g} {units}".strip()
+    shown = "" if units in ("", "1") else units  # dimensionless: no unit shown
+    return f"{value:.4g} {shown}".strip()
 
 
 def table4_markdown(table: pd.DataFrame, *, digits: int = 5) -> str:

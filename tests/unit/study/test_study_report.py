@@ -123,7 +123,7 @@ def test_sensitivity_is_the_relative_change_against_the_intact_case():
     assert (table["max_midspan_vertical_displacement"][intact] == 0.0).all()
     md = sensitivity_markdown(ds, table).splitlines()
     assert md[0].startswith("| damage_case | damage_rate | vert. disp. |")
-    assert md[2].startswith("| intact value |  | 0.5 1 |")
+    assert md[2].startswith("| intact value |  | 0.5 |")
     assert len(md) == 3 + 3  # header, rule, intact, one row per case at the top rate
     assert "| 7 | 0.4 | -20.0 % |" in md[-1]
 

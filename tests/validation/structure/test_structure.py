@@ -160,3 +160,40 @@ def test_assembled_matrices_symmetric_and_definite(default_structure):
     scipy.linalg.cholesky(m)  # raises if M is not positive definite
     modes = lowest_modes(st.stiffness, st.mass, 3)
     assert modes.frequencies_Hz[0] > 1.0  # grounded structure: no rigid-body or mechanism mode
+
+
+def _midspan_lateral(data, direction):
+    """Girder-axis lateral mid-span displacement under 2 x 100 kN vertical ("z") or
+    2 x 10 kN lateral ("y") static load on the rails at mid-span."""
+    st = build_structure(scenario_from_dict(data))
+    full = st.full
+    f = np.zeros(st.n_dofs)
+    xm = full.geometry.midspan_m[0]
+    comp, value = (Dof.UZ, -100e3) if direction == "z" else (Dof.UY, 10e3)
+    for ids in full.rail_nodes:
+        node = ids[int(np.argmin(np.abs(full.rail_x_m - xm)))]
+        f[st.reduced(full.dofmap.dofs(np.array([node]), comp))[0]] = value
+    u = spla.spsolve(st.stiffness.tocsc(), f)
+    return u[st.midspan_lateral_dof[0]]
+
+
+def test_lateral_midspan_response_to_the_eccentric_train_weight_is_roll_sway_coupling():
+    """Why y and z damage act on the lateral mid-span displacement as they do (docs/findings.md).
+
+    The train's weight on the track 2.5 m off the girder axis moves the girder sideways: it
+    rolls on its vertical bearings about the bearing plane 1.91 m below the centroid, and the
+    unequal bearing reactions bend the piers sideways. Softening a loaded-side vertical
+    bearing (#3) increases the roll, hence the lateral displacement; softening a lateral
+    bearing (#2) barely changes it (no net lateral force to carry), whereas it nearly doubles
+    the response to a true lateral load. Model hierarchy: with the bearings at the centroid
+    and rigid piers most of the coupling disappears.
+    """
+    z0 = _midspan_lateral({}, "z")
+    assert z0 > 0.01e-3  # 0.028 mm under 200 kN: the same order as under a 20 kN lateral load
+    assert _midspan_lateral({"damage": [{"case": 3, "rate": 0.8}]}, "z") > 1.2 * z0  # found 1.42
+    y_damaged = _midspan_lateral({"damage": [{"case": 2, "rate": 0.8}]}, "z")
+    assert abs(y_damaged / z0 - 1.0) < 0.15  # found -7 %: quasi-statically insensitive
+    l0 = _midspan_lateral({}, "y")
+    assert _midspan_lateral({"damage": [{"case": 2, "rate": 0.8}]}, "y") > 1.5 * l0  # found 1.91
+    decoupled = {"bridge": {"centroid_to_bearing_m": 0.0, "piers": "rigid"}}
+    assert _midspan_lateral(decoupled, "z") < 0.3 * z0  # found 0.24
