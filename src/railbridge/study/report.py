@@ -124,67 +124,93 @@ def _rate_coords(ds: xr.Dataset) -> list[str]:
     return [p for p in _parameter_coords(ds) if p == "damage_rate" or p.startswith("rate_case")]
 
 
+def _sensitivity_groups(ds: xr.Dataset) -> tuple[list[str], list[str], np.ndarray]:
+    """(rate coordinates, other varied coordinates, index of each case's intact case or -1).
+
+    A case's intact case has every damage rate 0 and the same values of the other varied
+    parameters (speed, spectrum, ...); the damage case number of a single-point study is not
+    one of them, since its rate-0 cases are one and the same scenario.
+    """
+    rates = _rate_coords(ds)
+    if not rates:
+        raise ValueError("a sensitivity table needs damage-rate coordinates")
+    others = [p for p in _parameter_coords(ds) if p not in rates and p != "damage_case"]
+    keys = (
+        list(zip(*(ds[p].values.tolist() for p in others), strict=True)) or [()] * ds.sizes["case"]
+    )
+    intact = np.logical_and.reduce([ds[r].values == 0.0 for r in rates])
+    intact &= ds.case_status.values == "ok"
+    first: dict[tuple, int] = {}
+    for i in np.flatnonzero(intact):
+        first.setdefault(keys[i], int(i))
+    reference = np.array([first.get(k, -1) for k in keys], dtype=np.int64)
+    if (reference < 0).all():
+        raise ValueError("no finished intact case (all damage rates 0) in the study")
+    return rates, others, reference
+
+
 def sensitivity(ds: xr.Dataset) -> pd.DataFrame:
     """Relative change of every indicator against the intact case, one row per case.
 
     .. math:: \\delta = (y_\\text{case} - y_\\text{intact}) / y_\\text{intact}
 
-    The intact case is the one whose damage rates (``damage_rate`` or every
-    ``rate_case<N>``) are all 0; the seed's conclusions (§5.2-5.3) are statements about the
-    sign and size of these changes. Columns: the case parameters, then one column per
-    indicator of :data:`SENSITIVITY_INDICATORS` present in ``ds`` (NaN for a failed case).
+    The intact case has every damage rate (``damage_rate`` or each ``rate_case<N>``) 0 and
+    the same other varied parameters (e.g. the same speed); the seed's conclusions
+    (§5.2-5.3) are statements about the sign and size of these changes. Columns: the case
+    parameters, then one column per indicator of :data:`SENSITIVITY_INDICATORS` present in
+    ``ds`` (NaN for a failed case or one without an intact case).
 
     Raises
     ------
     ValueError
         ``ds`` has no damage-rate coordinate, or no finished case with all rates 0.
     """
-    rates = _rate_coords(ds)
-    if not rates:
-        raise ValueError("a sensitivity table needs damage-rate coordinates")
-    intact_mask = np.logical_and.reduce([ds[r].values == 0.0 for r in rates])
-    intact_mask &= ds.case_status.values == "ok"
-    if not intact_mask.any():
-        raise ValueError("no finished intact case (all damage rates 0) in the study")
-    intact = int(np.flatnonzero(intact_mask)[0])
+    _, _, reference = _sensitivity_groups(ds)
     params = _parameter_coords(ds)
     data: dict[str, np.ndarray] = {name: ds[name].values for name in params}
+    has_ref = reference >= 0
     for var, _ in SENSITIVITY_INDICATORS:
         if var in ds:
             values = np.asarray(ds[var].values, dtype=float)
-            data[var] = values / values[intact] - 1.0
+            change = np.full(values.shape, np.nan)
+            change[has_ref] = values[has_ref] / values[reference[has_ref]] - 1.0
+            data[var] = change
     return pd.DataFrame(data)
 
 
 def sensitivity_markdown(ds: xr.Dataset, table: pd.DataFrame) -> str:
-    """The sensitivity table in per cent, with the intact values in the first row.
+    """The sensitivity table in per cent, each group led by its intact values.
 
     For a single-point study only the highest damage rate is shown (one row per damage case);
     otherwise every damaged case is.
     """
-    rates = _rate_coords(ds)
+    rates, others, reference = _sensitivity_groups(ds)
     present = [(v, name) for v, name in SENSITIVITY_INDICATORS if v in table.columns]
     params = [p for p in _parameter_coords(ds) if p in table.columns]
     damaged = np.logical_or.reduce([table[r].to_numpy() > 0.0 for r in rates])
-    rows = table[damaged]
+    shown = damaged.copy()
     if is_spd(ds):
-        rows = rows[rows["damage_rate"] == rows["damage_rate"].max()]
-    intact = int(np.flatnonzero(~damaged & (ds.case_status.values == "ok"))[0])
+        shown &= table["damage_rate"].to_numpy() == table["damage_rate"].max()
     headers = [*params, *(name for _, name in present)]
     lines = ["| " + " | ".join(headers) + " |", "|" + "---|" * len(headers)]
-    intact_cells = [
-        _si(float(ds[v].values[intact]), ds[v].attrs.get("units", "")) for v, _ in present
-    ]
-    lines.append(
-        "| " + " | ".join(["intact value", *[""] * (len(params) - 1), *intact_cells]) + " |"
-    )
-    for _, row in rows.iterrows():
-        cells = [f"{row[p]:g}" if _is_num(row[p]) else str(row[p]) for p in params]
-        cells += [
-            "failed" if not np.isfinite(row[v]) else f"{100 * row[v]:+.1f} %" for v, _ in present
-        ]
+    for ref in dict.fromkeys(int(r) for r in reference if r >= 0):
+        label = iter(["intact", *[""] * len(params)])
+        cells = [_cell(ds[p].values[ref]) if p in others else next(label) for p in params]
+        cells += [_si(float(ds[v].values[ref]), ds[v].attrs.get("units", "")) for v, _ in present]
         lines.append("| " + " | ".join(cells) + " |")
+        for i in np.flatnonzero(shown & (reference == ref)):
+            row = table.iloc[int(i)]
+            cells = [_cell(row[p]) for p in params]
+            cells += [
+                "failed" if not np.isfinite(row[v]) else f"{100 * row[v]:+.1f} %"
+                for v, _ in present
+            ]
+            lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
+
+
+def _cell(value: object) -> str:
+    return f"{value:g}" if _is_num(value) else str(value)
 
 
 def _is_num(value: object) -> bool:

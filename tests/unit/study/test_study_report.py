@@ -123,7 +123,7 @@ def test_sensitivity_is_the_relative_change_against_the_intact_case():
     assert (table["max_midspan_vertical_displacement"][intact] == 0.0).all()
     md = sensitivity_markdown(ds, table).splitlines()
     assert md[0].startswith("| damage_case | damage_rate | vert. disp. |")
-    assert md[2].startswith("| intact value |  | 0.5 |")
+    assert md[2].startswith("| intact |  | 0.5 |")
     assert len(md) == 3 + 3  # header, rule, intact, one row per case at the top rate
     assert "| 7 | 0.4 | -20.0 % |" in md[-1]
 
@@ -134,3 +134,19 @@ def test_sensitivity_of_a_grid_needs_its_all_zero_case():
     no_intact = _combined({"rate_case2": [0.4, 0.4], "rate_case3": [0.2, 0.4]})
     with pytest.raises(ValueError, match="no finished intact case"):
         sensitivity(no_intact)
+
+
+def test_sensitivity_compares_with_the_intact_case_of_the_same_speed():
+    ds = _combined(
+        {"train_speed_km_per_h": [300, 300, 350, 350], "rate_case2": [0.0, 0.8, 0.0, 0.8]}
+    )
+    ds["max_midspan_lateral_displacement"].values[:] = [1.0, 1.1, 2.0, 1.5]
+    change = sensitivity(ds)["max_midspan_lateral_displacement"].to_numpy()
+    np.testing.assert_allclose(change, [0.0, 0.1, 0.0, -0.25], rtol=1e-12)
+    md = sensitivity_markdown(ds, sensitivity(ds)).splitlines()
+    assert [line.split(" | ")[0:2] for line in md[2:]] == [
+        ["| 300", "intact"],
+        ["| 300", "0.8"],
+        ["| 350", "intact"],
+        ["| 350", "0.8"],
+    ]
