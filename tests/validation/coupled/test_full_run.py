@@ -10,7 +10,7 @@ from railbridge.errors import InputError
 from railbridge.fem import Dof
 from railbridge.params import scenario_from_dict
 from railbridge.results import check_schema
-from railbridge.solver.run import run_scenario
+from railbridge.solver.run import _train_axles, plan_run, run_scenario
 from railbridge.solver.track_lines import track_geometry
 from railbridge.structure.model import build_structure
 
@@ -117,6 +117,45 @@ def test_bearing_forces_are_reported_per_restrained_direction(tiny):
     assert len(labels) == 8 and "span1.fixed.z" in labels and "span1.xy_sliding.z" in labels
     # the loaded-side fixed bearing is compressed by the train
     assert float(ds.bearing_force.sel(bearing="span1.fixed.z").min()) < -100e3
+
+
+def test_bearing_forces_balance_the_wheel_loads_on_the_girder(tiny):
+    """Impulse balance of the girder: the vertical bearing forces carry the wheel loads.
+
+    Over the run, ∫ Σ F_bearing,z dt = −∫ Σ_(wheels on the girder) P dt, and about the
+    girder axis ∫ Σ y_b F_b dt = −∫ Σ y_w P dt (bearings at y = ±2.2 m, wheels at
+    2.5 ± 0.7465 m), up to the girder's momentum and angular momentum at the end of the run.
+    """
+    sc, ds = tiny
+    t = ds.time.values
+    structure = build_structure(sc)
+    offsets, _ = _train_axles(sc)
+    plan = plan_run(sc, structure, offsets)
+    geo = structure.full.geometry
+    x = plan.leading_axle_start_m + offsets[:, None] + sc.train.speed_m_per_s * t[None, :]
+    x = np.repeat(x, 2, axis=0)  # wheels: axle1.left, axle1.right, ...
+    on = (x >= geo.girder_start_m[0]) & (x <= geo.girder_end_m[0])
+    half_gauge = 0.7465
+    y_wheel = np.array(
+        [
+            sc.bridge.track_offset_m + (half_gauge if str(w).endswith("left") else -half_gauge)
+            for w in ds.wheel.values
+        ]
+    )
+    p = ds.wheel_rail_vertical_force.values * on
+    z = [str(b) for b in ds.bearing.values if str(b).endswith(".z")]
+    y_bearing = np.array(
+        [sc.bridge.bearing_half_spacing_m * (-1.0 if "y_sliding" in b else 1.0) for b in z]
+    )
+    f = ds.bearing_force.sel(bearing=z).values
+    load = np.trapezoid(p.sum(0), t)
+    # residual 0.4 %: the girder's vertical momentum when the last axle leaves
+    assert -np.trapezoid(f.sum(0), t) == pytest.approx(load, rel=1e-2)
+    # residual 2.8 %: the girder still twists (torsion mode 10.5 Hz) at the end of the run
+    moment = np.trapezoid((p * y_wheel[:, None]).sum(0), t)
+    assert -np.trapezoid((f * y_bearing[:, None]).sum(0), t) == pytest.approx(moment, rel=5e-2)
+    # the load acts 2.5 m off the axis: the loaded-side bearings carry more than the train
+    assert moment / load == pytest.approx(sc.bridge.track_offset_m, rel=1e-3)
 
 
 def test_reduced_track_blend_keeps_the_static_wheel_load():
