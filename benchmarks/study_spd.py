@@ -99,7 +99,7 @@ def main() -> None:
             f"min {min(per_run):.2f}, max {max(per_run):.2f}); "
             f"load average now {os.getloadavg()[0]:.2f}"
         )
-    if ("dask", 1) in walls and ("dask", args.workers) in walls:
+    if args.workers != 1 and ("dask", 1) in walls and ("dask", args.workers) in walls:
         speedup = walls[("dask", 1)] / walls[("dask", args.workers)]
         print(f"speed-up 1 -> {args.workers} workers: {speedup:.2f}x")
 
