@@ -254,12 +254,17 @@ def _run_dask(
             for digest in todo
         }
         for future in as_completed(futures):
-            digest = futures[future]
+            # Drop the client's reference once the case is written: otherwise every finished
+            # result (≈ 20 MB for the default run) stays in worker memory until the study
+            # ends, and a long study on a cluster fills its workers' memory.
+            digest = futures.pop(future)
             try:
                 run = future.result()
             except Exception as exc:  # a lost worker fails one case, not all
                 run = CaseRun(False, _one_line(exc), 0.0, "")
+            future.release()
             rec.finished(digest, run)
+            del run
     finally:
         client.close()
         if cluster is not None:
