@@ -158,7 +158,7 @@ def sensitivity(ds: xr.Dataset) -> pd.DataFrame:
     the same other varied parameters (e.g. the same speed); the seed's conclusions
     (§5.2-5.3) are statements about the sign and size of these changes. Columns: the case
     parameters, then one column per indicator of :data:`SENSITIVITY_INDICATORS` present in
-    ``ds`` (NaN for a failed case or one without an intact case).
+    ``ds`` (NaN for a failed case, one without an intact case, or an intact value of 0).
 
     Raises
     ------
@@ -173,7 +173,11 @@ def sensitivity(ds: xr.Dataset) -> pd.DataFrame:
         if var in ds:
             values = np.asarray(ds[var].values, dtype=float)
             change = np.full(values.shape, np.nan)
-            change[has_ref] = values[has_ref] / values[reference[has_ref]] - 1.0
+            intact = values[reference[has_ref]]
+            # a relative change from 0 (e.g. no lateral force on a verification case) is
+            # undefined: NaN, not a division warning or an infinity
+            with np.errstate(divide="ignore", invalid="ignore"):
+                change[has_ref] = np.where(intact != 0.0, values[has_ref] / intact - 1.0, np.nan)
             data[var] = change
     return pd.DataFrame(data)
 
