@@ -251,7 +251,8 @@ def simulate_full(
         yd_base = one_minus * vs_star + yd0 + v * dy_irr
         yaw_rel = qw[:, 4] - dy_irr.mean(axis=1)
         q_new = q_prev.copy()
-        for _ in range(_LATERAL_ITERATIONS):
+        # _LATERAL_ITERATIONS quasi-Newton updates of Q, then the final evaluation's forces
+        for iteration in range(_LATERAL_ITERATIONS + 1):
             dq = q_new - q_prev
             y_rail = y_base + c_dyn * dq + series_y * q_new
             yd_rail = yd_base + a1 * c_dyn * dq
@@ -260,18 +261,12 @@ def simulate_full(
             forces = wheelset_forces(
                 law, creep_ref, delta, y_rel, ydot_c_rel, yaw_rel, qwd[:, 4], qwd[:, 3], v
             )
+            if iteration == _LATERAL_ITERATIONS:
+                break
             # dQ/dẏ_rail = −f22 / v (unsaturated creep); saturation only slows convergence
             f22 = creep_ref[1] * (forces.normal_N / creep_ref[3]) ** (2.0 / 3.0)
             jac = 1.0 + f22 / v * a1 * c_dyn
             q_new = q_new - (q_new - forces.lateral_on_rail_N) / jac
-        dq = q_new - q_prev
-        y_rail = y_base + c_dyn * dq + series_y * q_new
-        yd_rail = yd_base + a1 * c_dyn * dq
-        y_rel = qw[:, 0] - y_rail.mean(axis=1)
-        ydot_c_rel = cpd[:, :, 1] - yd_rail
-        forces = wheelset_forces(
-            law, creep_ref, delta, y_rel, ydot_c_rel, yaw_rel, qwd[:, 4], qwd[:, 3], v
-        )
         q_new = forces.lateral_on_rail_N
         p = forces.normal_N
         dq = q_new - q_prev

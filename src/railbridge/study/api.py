@@ -64,8 +64,11 @@ def write_study_outputs(combined: xr.Dataset, out_dir: str | Path) -> list[Path]
             write_text(table4_markdown(table), out_dir / "table4.md"),
             plot_spd(combined, out_dir),
         ]
-    if _has_intact(combined):
+    try:
         changes = sensitivity(combined)
+    except ValueError:  # no damage rates, or no finished intact case: no sensitivity table
+        changes = None
+    if changes is not None:
         paths += [
             write_csv(changes, out_dir / "sensitivity.csv"),
             write_text(sensitivity_markdown(combined, changes), out_dir / "sensitivity.md"),
@@ -74,14 +77,6 @@ def write_study_outputs(combined: xr.Dataset, out_dir: str | Path) -> list[Path]
     if mpd:
         paths.append(plot_mpd(combined, out_dir, mpd))
     return paths
-
-
-def _has_intact(combined: xr.Dataset) -> bool:
-    try:
-        sensitivity(combined)
-    except ValueError:
-        return False
-    return True
 
 
 def run_study(

@@ -129,13 +129,13 @@ def test_bearing_forces_balance_the_wheel_loads_on_the_girder(tiny):
     sc, ds = tiny
     t = ds.time.values
     structure = build_structure(sc)
-    offsets, _ = _train_axles(sc)
+    offsets, train = _train_axles(sc)
     plan = plan_run(sc, structure, offsets)
     geo = structure.full.geometry
     x = plan.leading_axle_start_m + offsets[:, None] + sc.train.speed_m_per_s * t[None, :]
     x = np.repeat(x, 2, axis=0)  # wheels: axle1.left, axle1.right, ...
     on = (x >= geo.girder_start_m[0]) & (x <= geo.girder_end_m[0])
-    half_gauge = 0.7465
+    half_gauge = train.vehicle.geometry.rolling_circle_half_distance_m
     y_wheel = np.array(
         [
             sc.bridge.track_offset_m + (half_gauge if str(w).endswith("left") else -half_gauge)
