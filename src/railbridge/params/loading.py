@@ -154,18 +154,28 @@ def load_scenario(path: str | Path | None) -> Scenario:
     """
     if path is None:
         return default_scenario()
+    return scenario_from_dict(read_toml(path, "scenario"), source=str(path))
+
+
+def read_toml(path: str | Path, kind: str) -> dict[str, Any]:
+    """Read and parse a TOML file; ``kind`` ("scenario", "sweep") names it in errors.
+
+    Raises
+    ------
+    InputError
+        Missing or unreadable file, or a TOML syntax error (one line naming the file).
+    """
     path = Path(path)
     try:
         text = path.read_text("utf-8")
     except FileNotFoundError:
-        raise InputError(f"{path}: scenario file not found") from None
+        raise InputError(f"{path}: {kind} file not found") from None
     except (OSError, UnicodeDecodeError) as exc:
-        raise InputError(f"{path}: cannot read scenario file ({exc})") from None
+        raise InputError(f"{path}: cannot read {kind} file ({exc})") from None
     try:
-        data = tomllib.loads(text)
+        return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise InputError(f"{path}: not valid TOML: {exc}") from None
-    return scenario_from_dict(data, source=str(path))
 
 
 def scenario_to_toml(scenario: Scenario) -> str:

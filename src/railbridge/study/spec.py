@@ -35,7 +35,6 @@ from __future__ import annotations
 
 import json
 import re
-import tomllib
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Annotated, Any, Literal
@@ -43,6 +42,7 @@ from typing import Annotated, Any, Literal
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 from railbridge.errors import InputError
+from railbridge.params.loading import read_toml
 from railbridge.params.scenario import Scenario
 from railbridge.results import REQUIRED_VARIABLES
 
@@ -294,16 +294,7 @@ def load_sweep(path: str | Path) -> StudySpec:
         Missing file, TOML syntax error, or a validation error (one line).
     """
     path = Path(path)
-    try:
-        text = path.read_text("utf-8")
-    except FileNotFoundError:
-        raise InputError(f"{path}: sweep file not found") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputError(f"{path}: cannot read sweep file ({exc})") from None
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise InputError(f"{path}: not valid TOML: {exc}") from None
+    data = read_toml(path, "sweep")
     base = data.get("base")
     if isinstance(base, str) and not Path(base).is_absolute():
         data["base"] = str((path.parent / base).resolve())
