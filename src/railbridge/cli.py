@@ -124,32 +124,6 @@ def main() -> None:
     """railbridge: a high-speed train crossing a railway bridge with damaged bearings."""
 
 
-_SUMMARY_ROWS = (
-    ("max_derailment_factor", "derailment factor Q/P", 1.0, "", 0.8),
-    ("max_wheel_unloading_rate", "wheel unloading rate", 1.0, "", 0.6),
-    ("max_wheelset_lateral_force", "wheelset lateral force", 1e-3, "kN", None),
-    ("max_carbody_vertical_acceleration", "carbody vertical acc.", 1.0, "m/s2", 1.3),
-    ("max_carbody_lateral_acceleration", "carbody lateral acc.", 1.0, "m/s2", 1.0),
-    ("max_midspan_vertical_displacement", "mid-span vertical disp.", 1e3, "mm", None),
-    ("max_midspan_vertical_acceleration", "mid-span vertical acc.", 1.0, "m/s2", 5.0),
-    ("max_midspan_lateral_displacement", "mid-span lateral disp.", 1e3, "mm", None),
-)
-
-
-def _indicator_table(ds: Any) -> str:
-    lines = [f"{'indicator':28s} {'value':>12s}  {'unit':5s} {'limit':>7s}"]
-    for name, label, scale, unit, limit in _SUMMARY_ROWS:
-        if name not in ds:
-            continue
-        value = float(ds[name]) * scale
-        lim = f"{limit:g}" if limit is not None else "-"
-        lines.append(f"{label:28s} {value:12.5g}  {unit:5s} {lim:>7s}")
-    if "max_carbody_vertical_acceleration" in ds:
-        g = float(ds["max_carbody_vertical_acceleration"]) / 9.80665
-        lines.append(f"{'  (carbody vertical, in g)':28s} {g:12.5g}  g")
-    return "\n".join(lines)
-
-
 @main.command()
 @click.argument("scenario", required=False, type=click.Path(path_type=Path))
 @click.option(
@@ -166,6 +140,7 @@ def run(scenario: Path | None, output: Path, quiet: bool) -> None:
     """Run the coupled train-track-bridge simulation of SCENARIO (default: built-in case)."""
     from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 
+    from railbridge.indicators import indicator_table
     from railbridge.params import load_scenario
     from railbridge.results import write_result
     from railbridge.solver.run import run_scenario
@@ -193,7 +168,7 @@ def run(scenario: Path | None, output: Path, quiet: bool) -> None:
 
         ds = run_scenario(sc, progress=progress)
     write_result(ds, output)
-    click.echo(_indicator_table(ds))
+    click.echo(indicator_table(ds))
     click.echo(f"wrote {output}")
 
 
@@ -294,7 +269,7 @@ def bearing() -> None:
 
 
 def _register_loop() -> None:
-    from railbridge.bearing.loop import LoopSetup
+    from railbridge.bearing.studies.loop import LoopSetup
 
     @bearing.command("loop")
     @setup_options(LoopSetup)
@@ -302,8 +277,9 @@ def _register_loop() -> None:
     @guard
     def bearing_loop(out_dir: Path, **given: Any) -> None:
         """Hysteresis loops of each law for damage rates 0-80 % (seed Figs 2 and 6)."""
-        from railbridge.bearing.loop import run_loops
-        from railbridge.bearing.report import loop_summary, write_csv
+        from railbridge.bearing.studies.loop import run_loops
+        from railbridge.bearing.studies.report import loop_summary
+        from railbridge.outputs import write_csv
         from railbridge.plot.bearing import plot_force_vs_displacement, plot_loops
 
         setup = _build_setup(LoopSetup, given)
@@ -322,7 +298,7 @@ def _register_loop() -> None:
 
 
 def _register_impact() -> None:
-    from railbridge.bearing.impact import ImpactSetup
+    from railbridge.bearing.studies.impact import ImpactSetup
 
     @bearing.command("impact")
     @setup_options(ImpactSetup)
@@ -330,8 +306,9 @@ def _register_impact() -> None:
     @guard
     def bearing_impact(out_dir: Path, **given: Any) -> None:
         """Impact on a mass on a damaged rubber bearing: frequency and decay (seed §2.3)."""
-        from railbridge.bearing.impact import run_impact
-        from railbridge.bearing.report import impact_summary, write_csv
+        from railbridge.bearing.studies.impact import run_impact
+        from railbridge.bearing.studies.report import impact_summary
+        from railbridge.outputs import write_csv
         from railbridge.plot.bearing import plot_impact
 
         setup = _build_setup(ImpactSetup, given)
@@ -353,7 +330,7 @@ def _register_impact() -> None:
 
 
 def _register_compare() -> None:
-    from railbridge.bearing.compare import CompareSetup
+    from railbridge.bearing.studies.compare import CompareSetup
 
     @bearing.command("compare")
     @setup_options(CompareSetup)
@@ -368,8 +345,9 @@ def _register_compare() -> None:
     @guard
     def bearing_compare(out_dir: Path, plot_damage_rate: float, **given: Any) -> None:
         """Beam on two bearings under F0 sin(wt): proposed vs linear law (seed §3, Figs 7-10)."""
-        from railbridge.bearing.compare import run_compare
-        from railbridge.bearing.report import compare_summary, write_csv
+        from railbridge.bearing.studies.compare import run_compare
+        from railbridge.bearing.studies.report import compare_summary
+        from railbridge.outputs import write_csv
         from railbridge.plot.bearing import (
             plot_compare_peaks,
             plot_compare_spectra,

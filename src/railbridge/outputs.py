@@ -7,8 +7,12 @@ import os
 import tempfile
 from collections.abc import Iterator
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-__all__ = ["atomic_path"]
+if TYPE_CHECKING:  # pandas is only needed by the caller that passes a table
+    import pandas as pd
+
+__all__ = ["atomic_path", "write_csv"]
 
 
 def _umask() -> int:
@@ -36,3 +40,27 @@ def atomic_path(path: str | Path) -> Iterator[Path]:
     finally:
         if tmp_path.exists():
             tmp_path.unlink()
+
+
+def write_csv(table: pd.DataFrame, path: str | Path, float_format: str | None = None) -> Path:
+    """Write ``table`` to ``path`` as CSV atomically, without the index.
+
+    Parameters
+    ----------
+    table
+        The table to write.
+    path
+        Destination file.
+    float_format
+        printf-style format of floats, as in :meth:`pandas.DataFrame.to_csv`; None keeps
+        pandas' default (each float's ``repr``).
+
+    Returns
+    -------
+    pathlib.Path
+        ``path``.
+    """
+    path = Path(path)
+    with atomic_path(path) as tmp:
+        table.to_csv(tmp, index=False, float_format=float_format)
+    return path

@@ -9,22 +9,38 @@ are welcome; these are the contract.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import xarray as xr
-from numpy.typing import ArrayLike
+from numpy.typing import ArrayLike, NDArray
 
 from railbridge import __version__
+from railbridge.indicators import INDICATORS, Indicator, summarise
+from railbridge.indices import (
+    Axis,
+    derailment_factor,
+    lowpass,
+    sperling_index,
+    wheel_unloading_rate,
+    wheelset_lateral_force,
+)
 from railbridge.outputs import atomic_path
+from railbridge.params.loading import scenario_to_toml
+from railbridge.params.scenario import Scenario
 
 __all__ = [
+    "FLIGHT_FRACTION",
+    "REQUIRED_SUMMARIES",
     "REQUIRED_VARIABLES",
-    "SUMMARY_VARIABLES",
+    "RunHistory",
     "add_summaries",
+    "assemble_result",
     "check_schema",
+    "decimate",
     "make_result",
     "read_result",
     "write_result",
@@ -76,51 +92,26 @@ REQUIRED_VARIABLES: dict[str, tuple[tuple[str, ...], str, str]] = {
     ),
 }
 
-#: name -> (source variable, reduction, units, long_name)
-SUMMARY_VARIABLES: dict[str, tuple[str, str, str, str]] = {
-    "max_derailment_factor": ("derailment_factor", "max", "1", "maximum derailment factor"),
-    "max_wheel_unloading_rate": (
-        "wheel_unloading_rate",
-        "max",
-        "1",
-        "maximum wheel unloading rate",
-    ),
-    "max_carbody_vertical_acceleration": (
-        "carbody_vertical_acceleration",
-        "absmax",
-        "m/s2",
-        "maximum absolute carbody vertical acceleration",
-    ),
-    "max_midspan_vertical_displacement": (
-        "bridge_midspan_vertical_displacement",
-        "absmax",
-        "m",
-        "maximum absolute mid-span vertical displacement",
-    ),
-    "max_midspan_vertical_acceleration": (
-        "bridge_midspan_vertical_acceleration",
-        "absmax",
-        "m/s2",
-        "maximum absolute mid-span vertical acceleration",
-    ),
-    "max_midspan_lateral_displacement": (
-        "bridge_midspan_lateral_displacement",
-        "absmax",
-        "m",
-        "maximum absolute mid-span lateral displacement",
-    ),
-}
+#: Q/P is reported only where the wheel load is at least this fraction of its static value.
+FLIGHT_FRACTION = 0.05
+
+#: The summaries every result must hold (DESIGN §5); all summaries come from the indicator
+#: registry :data:`railbridge.indicators.INDICATORS`.
+REQUIRED_SUMMARIES: tuple[str, ...] = (
+    "max_derailment_factor",
+    "max_wheel_unloading_rate",
+    "max_carbody_vertical_acceleration",
+    "max_midspan_vertical_displacement",
+    "max_midspan_vertical_acceleration",
+    "max_midspan_lateral_displacement",
+)
 
 
-def add_summaries(ds: xr.Dataset) -> xr.Dataset:
-    """Add the scalar summaries of :data:`SUMMARY_VARIABLES` (NaNs are skipped)."""
+def add_summaries(ds: xr.Dataset, indicators: Sequence[Indicator] = INDICATORS) -> xr.Dataset:
+    """Add the scalar summary of every registered indicator whose sources ``ds`` holds."""
     out = ds.copy()
-    for name, (source, how, units, long_name) in SUMMARY_VARIABLES.items():
-        values = np.asarray(ds[source].values, dtype=float)
-        if how == "absmax":
-            values = np.abs(values)
-        value = float(np.nanmax(values)) if np.any(np.isfinite(values)) else float("nan")
-        out[name] = xr.DataArray(value, attrs={"units": units, "long_name": long_name})
+    for name, value in summarise(ds, indicators).items():
+        out[name] = value
     return out
 
 
@@ -135,6 +126,8 @@ def make_result(
     seed: int,
     extra: Mapping[str, tuple[tuple[str, ...], ArrayLike, str, str]] | None = None,
     attrs: Mapping[str, Any] | None = None,
+    coords_extra: Mapping[str, tuple] | None = None,
+    indicators: Sequence[Indicator] = INDICATORS,
 ) -> xr.Dataset:
     """Assemble a schema-conforming result.
 
@@ -144,6 +137,10 @@ def make_result(
         Arrays of every name in :data:`REQUIRED_VARIABLES`, shaped by its dims.
     extra
         Further variables: name -> (dims, values, units, long_name).
+    coords_extra
+        Further coordinates: name -> (dim, values, attrs).
+    indicators
+        The indicator registry whose summaries are added.
     attrs
         Further dataset attributes (filters used, solver settings, ...).
 
@@ -162,6 +159,7 @@ def make_result(
             {"units": "1", "long_name": "wheel label car.axle.side"},
         ),
     }
+    coords.update(coords_extra or {})
     ds = xr.Dataset(coords=coords)
     sizes = {name: len(c[1]) for name, c in coords.items()}
     for name, (dims, units, long_name) in REQUIRED_VARIABLES.items():
@@ -176,7 +174,7 @@ def make_result(
         ds[name] = (dims, np.asarray(values), {"units": units, "long_name": long_name})
     ds.attrs.update(railbridge_version=__version__, scenario=scenario_toml, seed=int(seed))
     ds.attrs.update(attrs or {})
-    return add_summaries(ds)
+    return add_summaries(ds, indicators)
 
 
 def check_schema(ds: xr.Dataset) -> None:
@@ -190,7 +188,7 @@ def check_schema(ds: xr.Dataset) -> None:
             problems.append(f"variable {name!r} missing")
         elif ds[name].dims != dims:
             problems.append(f"{name} has dims {ds[name].dims}, expected {dims}")
-    for name in SUMMARY_VARIABLES:
+    for name in REQUIRED_SUMMARIES:
         if name not in ds or ds[name].ndim != 0:
             problems.append(f"scalar summary {name!r} missing")
     for name, var in ds.variables.items():
@@ -216,3 +214,181 @@ def read_result(path: str | Path) -> xr.Dataset:
     """Open a result file into memory."""
     with xr.open_dataset(path, engine="h5netcdf") as ds:
         return ds.load()
+
+
+@dataclass(frozen=True)
+class RunHistory:
+    """What a coupled simulation records at every integration step, whatever the train model.
+
+    Structure arrays are the observation rows of
+    :attr:`railbridge.structure.model.Structure.observation_rows`: mid-span vertical
+    displacement of every span, then mid-span lateral, then the relative displacement
+    girder − pier of every bearing spring.
+
+    Attributes
+    ----------
+    time_s : (n_t,)
+    observed_displacement, observed_velocity, observed_acceleration : (n_t, n_observed)
+    wheel_vertical_force_N, wheel_lateral_force_N : (n_t, n_wheels), P on the rail (down
+        > 0) and Q on the rail (y left)
+    static_wheel_load_N : (n_wheels,) P0
+    wheel_labels : n_wheels labels like ``car1.axle1.left``
+    carbody_vertical_acceleration, carbody_lateral_acceleration : (n_t, n_cars, 2), above
+        the front and the rear bogie centre (m/s²)
+    """
+
+    time_s: NDArray
+    observed_displacement: NDArray
+    observed_velocity: NDArray
+    observed_acceleration: NDArray
+    wheel_vertical_force_N: NDArray
+    wheel_lateral_force_N: NDArray
+    static_wheel_load_N: NDArray
+    wheel_labels: tuple[str, ...]
+    carbody_vertical_acceleration: NDArray
+    carbody_lateral_acceleration: NDArray
+
+    @property
+    def n_cars(self) -> int:
+        """Number of cars (carbodies) recorded."""
+        return int(self.carbody_vertical_acceleration.shape[1])
+
+
+def decimate(x: NDArray, factor: int, dt: float) -> NDArray:
+    """Anti-alias low-pass at 0.4 × the output rate along axis 0, then keep every factor-th."""
+    if factor == 1:
+        return x
+    out_rate = 1.0 / (dt * factor)
+    filtered = lowpass(np.moveaxis(x, 0, -1), dt, 0.4 * out_rate)
+    return np.moveaxis(filtered, -1, 0)[::factor]
+
+
+def _sperling(acc: NDArray, dt_out: float, axis: Axis) -> NDArray:
+    """Sperling index per car of (n_t, n_cars) front-bogie accelerations (NaN if too short)."""
+    return np.asarray(
+        [
+            sperling_index(acc[:, c], dt_out, axis) if acc.shape[0] > 8 else np.nan
+            for c in range(acc.shape[1])
+        ]
+    )
+
+
+def assemble_result(
+    history: RunHistory,
+    structure: Any,
+    scenario: Scenario,
+    decimation: int,
+    indicators: Sequence[Indicator] = INDICATORS,
+) -> xr.Dataset:
+    """The labelled result of a run (module docstring): filter, decimate, derive indicators.
+
+    Every history is computed at the integration step and decimated by ``decimation`` after
+    a zero-phase Butterworth low-pass at 0.4 × the output rate; bridge accelerations are
+    low-passed at max(30 Hz, 1.5 f₁) (EN 1990 A2.4.4.2.1). ``structure`` gives the
+    observation layout, the bearing forces and f₁
+    (:class:`railbridge.structure.model.Structure`).
+    """
+    dt = scenario.run.time_step_s
+    k = decimation
+    n_spans = scenario.bridge.n_spans
+    n_mid = 2 * n_spans
+    t_out = history.time_s[::k]
+    deck_cut = max(30.0, 1.5 * structure.rayleigh_modes_Hz[0])
+    struct_u = history.observed_displacement[:, :n_mid]
+    acc_f = lowpass(history.observed_acceleration[:, :n_mid].T, dt, deck_cut).T
+    u_out, a_out = decimate(struct_u, k, dt), decimate(acc_f, k, dt)
+    p_out = decimate(history.wheel_vertical_force_N, k, dt)
+    q_out = decimate(history.wheel_lateral_force_N, k, dt)
+    cv_out = decimate(history.carbody_vertical_acceleration, k, dt)
+    cl_out = decimate(history.carbody_lateral_acceleration, k, dt)
+    p0 = history.static_wheel_load_N
+    # Q/P is undefined while a wheel is (nearly) in flight: evaluated where P ≥ 5 % of P0
+    qp = derailment_factor(q_out, p_out, FLIGHT_FRACTION * p0[None, :])
+    data = {
+        "bridge_midspan_vertical_displacement": u_out[:, :n_spans].T,
+        "bridge_midspan_vertical_acceleration": a_out[:, :n_spans].T,
+        "bridge_midspan_lateral_displacement": u_out[:, n_spans:].T,
+        "bridge_midspan_lateral_acceleration": a_out[:, n_spans:].T,
+        "wheel_rail_vertical_force": p_out.T,
+        "wheel_rail_lateral_force": q_out.T,
+        "derailment_factor": qp.T,
+        "wheel_unloading_rate": wheel_unloading_rate(p_out, p0[None, :]).T,
+        "carbody_vertical_acceleration": cv_out[:, :, 0].T,
+        "carbody_lateral_acceleration": cl_out[:, :, 0].T,
+    }
+    dt_out = dt * k
+    h = wheelset_lateral_force(q_out[:, 0::2], q_out[:, 1::2])
+    extra = {
+        "carbody_vertical_acceleration_rear": (
+            ("car", "time"),
+            cv_out[:, :, 1].T,
+            "m/s2",
+            "carbody vertical acceleration above the rear bogie",
+        ),
+        "carbody_lateral_acceleration_rear": (
+            ("car", "time"),
+            cl_out[:, :, 1].T,
+            "m/s2",
+            "carbody lateral acceleration above the rear bogie",
+        ),
+        "sperling_index_vertical": (
+            ("car",),
+            _sperling(cv_out[:, :, 0], dt_out, Axis.VERTICAL),
+            "1",
+            "Sperling ride index, vertical, front bogie position",
+        ),
+        "sperling_index_lateral": (
+            ("car",),
+            _sperling(cl_out[:, :, 0], dt_out, Axis.LATERAL),
+            "1",
+            "Sperling ride index, lateral, front bogie position",
+        ),
+        "wheelset_lateral_force": (
+            ("axle", "time"),
+            h.T,
+            "N",
+            "wheelset lateral force H = Q_left + Q_right",
+        ),
+        "static_wheel_load": (("wheel",), p0, "N", "static wheel load P0"),
+    }
+    force = structure.bearing_forces_from_relative(
+        history.observed_displacement[:, n_mid:], history.observed_velocity[:, n_mid:]
+    )
+    extra["bearing_force"] = (
+        ("bearing", "time"),
+        decimate(force, k, dt).T,
+        "N",
+        "bearing force K d + C dd/dt, d = girder - pier (z < 0: compression)",
+    )
+    ds = make_result(
+        time_s=t_out,
+        n_spans=n_spans,
+        n_cars=history.n_cars,
+        wheel_labels=list(history.wheel_labels),
+        data=data,
+        scenario_toml=scenario_to_toml(scenario),
+        seed=scenario.run.seed,
+        extra=extra,
+        coords_extra={
+            "bearing": (
+                "bearing",
+                list(structure.bearing_labels),
+                {"units": "1", "long_name": "span.bearing.direction"},
+            )
+        },
+        indicators=indicators,
+        attrs={
+            "integration_time_step_s": dt,
+            "output_filter": f"zero-phase 4th-order Butterworth low-pass at "
+            f"{0.4 / dt_out:g} Hz before decimation to {dt_out:g} s"
+            if k > 1
+            else "none",
+            "deck_acceleration_filter": f"zero-phase 4th-order Butterworth low-pass at "
+            f"{deck_cut:g} Hz (max(30 Hz, 1.5 f1))",
+            "carbody_acceleration_location": "above the front bogie centre (rear in *_rear)",
+            "derailment_factor_evaluation": f"NaN where P < {FLIGHT_FRACTION:g} P0 (flight)",
+            "rayleigh_modes_Hz": list(structure.rayleigh_modes_Hz),
+            "n_structure_dofs": structure.n_dofs,
+        },
+    )
+    return ds

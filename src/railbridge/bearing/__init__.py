@@ -1,6 +1,10 @@
-"""Bridge-bearing damage model (seed §2-3): laws, types, elements and the bearing studies."""
+"""Bridge-bearing damage model (seed §2-3): laws, types and elements.
+
+The bearing studies (loop, impact, compare) live in :mod:`railbridge.bearing.studies`.
+"""
 
 from railbridge.bearing.elements import BearingElement, bearing_elements, reference_frequency
+from railbridge.bearing.law_objects import LawParameters, bearing_law
 from railbridge.bearing.laws import (
     bearing_force,
     damaged_stiffness,
@@ -28,8 +32,10 @@ __all__ = [
     "BearingType",
     "Direction",
     "GirderEnd",
+    "LawParameters",
     "bearing_elements",
     "bearing_force",
+    "bearing_law",
     "damage_case",
     "damage_case_number",
     "damaged_stiffness",

@@ -14,12 +14,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from railbridge.bearing.laws import (
-    damaged_stiffness,
-    loop_damping,
-    loss_factor_damping,
-    slope_angle_damping,
-)
+from railbridge.bearing.law_objects import LawParameters, bearing_law
+from railbridge.bearing.laws import damaged_stiffness
 from railbridge.bearing.types import (
     RESTRAINED,
     BearingType,
@@ -29,7 +25,6 @@ from railbridge.bearing.types import (
     damage_case,
 )
 from railbridge.params.scenario import (
-    BearingLaw,
     BearingsConfig,
     BridgeConfig,
     DamageEntry,
@@ -80,6 +75,33 @@ def reference_frequency(bearings: BearingsConfig, train: TrainConfig) -> float:
     return 2.0 * math.pi * train.speed_m_per_s / train.car_length_m
 
 
+def _law_parameters(
+    bearings: BearingsConfig,
+    direction: Direction,
+    damage_rate: float,
+    frequency_rad_per_s: float,
+) -> LawParameters:
+    """The damping-law parameters of one direction, the loop law's variants resolved.
+
+    ``damaged_loss_factor`` wins in a damaged direction; otherwise a measured loop in this
+    direction, if any, replaces the loss factor. Laws other than the loop law ignore both.
+    """
+    if damage_rate > 0.0 and bearings.damaged_loss_factor is not None:
+        return LawParameters(
+            loss_factor=bearings.damaged_loss_factor,
+            frequency_rad_per_s=frequency_rad_per_s,
+            slope_angle_deg=bearings.slope_angle_deg,
+        )
+    loops = bearings.measured_loop
+    return LawParameters(
+        loss_factor=bearings.loss_factor,
+        frequency_rad_per_s=frequency_rad_per_s,
+        slope_angle_deg=bearings.slope_angle_deg,
+        measured_loop=getattr(loops, direction.name.lower()) if loops is not None else None,
+        damage_rate=damage_rate,
+    )
+
+
 def direction_damping(
     bearings: BearingsConfig,
     direction: Direction,
@@ -98,24 +120,8 @@ def direction_damping(
     """
     k0 = bearings.stiffness_N_per_m[direction]
     k_d = float(damaged_stiffness(k0, damage_rate))
-    if bearings.law is BearingLaw.LINEAR:
-        return k_d, 0.0
-    if bearings.law is BearingLaw.SLOPE_ANGLE:
-        assert bearings.slope_angle_deg is not None  # checked by the record
-        return k_d, float(slope_angle_damping(k_d, math.radians(bearings.slope_angle_deg)))
-    damaged = damage_rate > 0.0
-    if damaged and bearings.damaged_loss_factor is not None:
-        return k_d, float(
-            loss_factor_damping(bearings.damaged_loss_factor, k_d, frequency_rad_per_s)
-        )
-    loops = bearings.measured_loop
-    measured = getattr(loops, direction.name.lower()) if loops is not None else None
-    if measured is not None:
-        c0 = float(
-            loop_damping(measured.area_J, measured.frequency_rad_per_s, measured.amplitude_m)
-        )
-        return k_d, (1.0 - damage_rate) * c0
-    return k_d, float(loss_factor_damping(bearings.loss_factor, k_d, frequency_rad_per_s))
+    parameters = _law_parameters(bearings, direction, damage_rate, frequency_rad_per_s)
+    return k_d, float(bearing_law(bearings.law).damping(k_d, parameters))
 
 
 def bearing_elements(

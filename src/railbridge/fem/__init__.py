@@ -1,4 +1,5 @@
-"""Shared finite-element machinery: DOF maps, element matrices, assembly, constraints, modes.
+"""Shared finite-element machinery: DOF maps, element matrices, assembly, constraints, modes,
+and a dense Newmark integrator for small batched systems.
 
 Element kernels are pure functions of arrays, vectorised over elements
 (``(n_el, m, m)`` outputs); the DOF map turns node labels into integer equation numbers once;
@@ -43,6 +44,7 @@ from railbridge.fem.hexa import (
     isotropic_elasticity,
 )
 from railbridge.fem.modal import Modes, direction_fractions, energy_fractions, lowest_modes
+from railbridge.fem.newmark import NewmarkHistory, newmark_linear
 from railbridge.fem.springs import (
     GROUND,
     PointSprings,
@@ -59,6 +61,7 @@ __all__ = [
     "DofMap",
     "HexFormulation",
     "Modes",
+    "NewmarkHistory",
     "NodeSet",
     "PointSprings",
     "Reduction",
@@ -88,6 +91,7 @@ __all__ = [
     "hexa_volume",
     "isotropic_elasticity",
     "lowest_modes",
+    "newmark_linear",
     "point_spring_matrices",
     "rayleigh_coefficients",
     "rayleigh_damping_ratio",

@@ -1,6 +1,6 @@
 """Indicators computed from results: running safety, ride comfort, filters (DESIGN §3.8)."""
 
-from railbridge.indices.comfort import STANDARD_GRAVITY, Axis, sperling_index, sperling_weight, to_g
+from railbridge.indices.comfort import STANDARD_GRAVITY, Axis, sperling_index, sperling_weight
 from railbridge.indices.filters import lowpass
 from railbridge.indices.safety import (
     derailment_factor,
@@ -16,7 +16,6 @@ __all__ = [
     "lowpass",
     "sperling_index",
     "sperling_weight",
-    "to_g",
     "wheel_unloading_rate",
     "wheelset_lateral_force",
     "wheelset_lateral_force_limit_N",

@@ -18,7 +18,7 @@ from enum import StrEnum
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["STANDARD_GRAVITY", "Axis", "sperling_index", "sperling_weight", "to_g"]
+__all__ = ["STANDARD_GRAVITY", "Axis", "sperling_index", "sperling_weight"]
 
 STANDARD_GRAVITY = 9.80665  # m/s², for accelerations reported in g
 
@@ -56,8 +56,3 @@ def sperling_index(
     keep = (f >= min_frequency_Hz) & (f <= max_frequency_Hz) & (amp > 0.0)
     w = 0.896 * (amp[keep] ** 3 * sperling_weight(f[keep], axis) / f[keep]) ** 0.1
     return float(np.sum(w**10) ** 0.1)
-
-
-def to_g(acceleration_m_per_s2: ArrayLike) -> NDArray:
-    """Acceleration in units of standard gravity (the seed's Table 4 uses g)."""
-    return np.asarray(acceleration_m_per_s2, dtype=float) / STANDARD_GRAVITY

@@ -13,7 +13,7 @@ import numpy as np
 import xarray as xr
 from matplotlib.figure import Figure
 
-from railbridge.outputs import atomic_path
+from railbridge.plot.save import save_figure
 
 __all__ = [
     "plot_compare_peaks",
@@ -23,14 +23,6 @@ __all__ = [
     "plot_impact",
     "plot_loops",
 ]
-
-_DPI = 120
-
-
-def _save(fig: Figure, path: Path) -> Path:
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=_DPI)
-    return path
 
 
 def plot_loops(ds: xr.Dataset, out_dir: Path) -> Path:
@@ -55,7 +47,7 @@ def plot_loops(ds: xr.Dataset, out_dir: Path) -> Path:
         f"Bearing hysteresis loops, K₀ = {ds.attrs['intact_stiffness_N_per_m']:.3g} N/m, "
         f"ω = {ds.attrs['frequency_rad_per_s']:.3g} rad/s, d_m = {ds.attrs['amplitude_m']:.3g} m"
     )
-    return _save(fig, out_dir / "bearing_loops.png")
+    return save_figure(fig, out_dir / "bearing_loops.png")
 
 
 def plot_force_vs_displacement(ds: xr.Dataset, out_dir: Path, proposed: str = "loop") -> Path:
@@ -75,7 +67,7 @@ def plot_force_vs_displacement(ds: xr.Dataset, out_dir: Path, proposed: str = "l
     axes[0].set_ylabel("bearing force [kN]")
     axes[0].legend(fontsize=8)
     fig.suptitle("Bearing force with change of d: proposed vs linear model")
-    return _save(fig, out_dir / "bearing_force_vs_displacement.png")
+    return save_figure(fig, out_dir / "bearing_force_vs_displacement.png")
 
 
 def plot_impact(ds: xr.Dataset, out_dir: Path) -> Path:
@@ -102,7 +94,7 @@ def plot_impact(ds: xr.Dataset, out_dir: Path) -> Path:
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=8)
     fig.suptitle(f"Impact on a damaged rubber bearing ({ds.attrs['law']} law)")
-    return _save(fig, out_dir / "bearing_impact.png")
+    return save_figure(fig, out_dir / "bearing_impact.png")
 
 
 def plot_compare_time(ds: xr.Dataset, out_dir: Path, damage_rate: float) -> Path:
@@ -126,7 +118,7 @@ def plot_compare_time(ds: xr.Dataset, out_dir: Path, damage_rate: float) -> Path
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=8)
     fig.suptitle(f"Beam on two bearings, F₀ sin ωt at B, μ = {mu:.0%}: time domain")
-    return _save(fig, out_dir / "bearing_compare_time.png")
+    return save_figure(fig, out_dir / "bearing_compare_time.png")
 
 
 def plot_compare_spectra(ds: xr.Dataset, out_dir: Path, damage_rate: float) -> Path:
@@ -154,7 +146,7 @@ def plot_compare_spectra(ds: xr.Dataset, out_dir: Path, damage_rate: float) -> P
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=7)
     fig.suptitle(f"Beam on two bearings, μ = {mu:.0%}: frequency domain")
-    return _save(fig, out_dir / "bearing_compare_spectra.png")
+    return save_figure(fig, out_dir / "bearing_compare_spectra.png")
 
 
 def plot_compare_peaks(ds: xr.Dataset, out_dir: Path) -> Path:
@@ -176,4 +168,4 @@ def plot_compare_peaks(ds: xr.Dataset, out_dir: Path) -> Path:
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=8)
     fig.suptitle("Peak responses against damage rate")
-    return _save(fig, out_dir / "bearing_compare_peaks.png")
+    return save_figure(fig, out_dir / "bearing_compare_peaks.png")

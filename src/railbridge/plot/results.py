@@ -8,17 +8,9 @@ import numpy as np
 import xarray as xr
 from matplotlib.figure import Figure
 
-from railbridge.outputs import atomic_path
+from railbridge.plot.save import save_figure
 
 __all__ = ["plot_result"]
-
-_DPI = 120
-
-
-def _save(fig: Figure, path: Path) -> Path:
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=_DPI)
-    return path
 
 
 def _spectrum(x: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
@@ -50,7 +42,7 @@ def plot_result(ds: xr.Dataset, out_dir: Path) -> list[Path]:
         ax.grid(True, alpha=0.3)
     axes[0, 0].legend(fontsize=8)
     fig.suptitle("Bridge mid-span response (z up, y left)")
-    paths.append(_save(fig, out_dir / "midspan_time.png"))
+    paths.append(save_figure(fig, out_dir / "midspan_time.png"))
 
     fig = Figure(figsize=(12, 7), layout="constrained")
     axes = fig.subplots(2, 2)
@@ -63,7 +55,7 @@ def plot_result(ds: xr.Dataset, out_dir: Path) -> list[Path]:
         ax.set_ylabel(f"amplitude of {label}")
         ax.grid(True, alpha=0.3)
     fig.suptitle("Bridge mid-span amplitude spectra")
-    paths.append(_save(fig, out_dir / "midspan_spectra.png"))
+    paths.append(save_figure(fig, out_dir / "midspan_spectra.png"))
 
     fig = Figure(figsize=(12, 7), layout="constrained")
     axes = fig.subplots(2, 2)
@@ -83,7 +75,7 @@ def plot_result(ds: xr.Dataset, out_dir: Path) -> list[Path]:
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=7)
     fig.suptitle("Wheel–rail forces of the leading wheelset")
-    paths.append(_save(fig, out_dir / "wheel_rail_forces.png"))
+    paths.append(save_figure(fig, out_dir / "wheel_rail_forces.png"))
 
     fig = Figure(figsize=(12, 4), layout="constrained")
     axes = fig.subplots(1, 2)
@@ -96,5 +88,5 @@ def plot_result(ds: xr.Dataset, out_dir: Path) -> list[Path]:
         ax.grid(True, alpha=0.3)
     axes[0].legend(fontsize=6, ncol=2)
     fig.suptitle("Carbody accelerations above the front bogie")
-    paths.append(_save(fig, out_dir / "carbody_accelerations.png"))
+    paths.append(save_figure(fig, out_dir / "carbody_accelerations.png"))
     return paths

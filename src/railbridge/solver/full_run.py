@@ -68,7 +68,6 @@ class FullRunSetup:
     irregularity_ramp_m: float
     leading_axle_start_m: float
     n_steps: int
-    record_every: int
     observe: object  # sparse (n_observed × n_dofs) observation rows
 
 
@@ -84,7 +83,6 @@ class FullHistory:
     lateral_force_N: NDArray
     carbody_vertical_acceleration: NDArray  # (n_t, n_cars, 2): above front, rear bogie
     carbody_lateral_acceleration: NDArray
-    wheelset_lateral_displacement_m: NDArray  # (n_t, n_wheelsets)
 
 
 def _irregularity_at(setup: FullRunSetup, x: NDArray, travelled: NDArray):
@@ -150,7 +148,7 @@ def simulate_full(
 
     obs = setup.observe
     n_obs = obs.shape[0]
-    n_rec = setup.n_steps // setup.record_every + 1
+    n_rec = setup.n_steps + 1  # every step: the result is filtered and decimated later
     rec = {
         "t": np.zeros(n_rec),
         "u": np.zeros((n_rec, n_obs)),
@@ -160,7 +158,6 @@ def simulate_full(
         "q": np.zeros((n_rec, n_ws, 2)),
         "cv": np.zeros((n_rec, n_cars, 2)),
         "cl": np.zeros((n_rec, n_cars, 2)),
-        "yw": np.zeros((n_rec, n_ws)),
     }
     rec["p"][0] = p0
     l_c = train.vehicle.geometry.bogie_half_distance_m
@@ -291,27 +288,25 @@ def simulate_full(
         p_prev, q_prev = p, q_new
         if not (np.isfinite(p).all() and np.isfinite(qdd).all()):
             raise NumericalError("non-finite response (check the time step)", time_s=t, step=step)
-        if step % setup.record_every == 0:
-            i = step // setup.record_every
-            rec["t"][i] = t
-            rec["u"][i] = obs @ state.u
-            rec["v"][i] = obs @ state.v
-            rec["a"][i] = obs @ state.a
-            rec["p"][i] = p
-            rec["q"][i] = q_new
-            zc = qdd[np.asarray(dofs.carbody_z)]
-            pitch = qdd[np.asarray(dofs.carbody_pitch)]
-            yc = qdd[np.asarray(dofs.carbody_y)]
-            yaw = qdd[np.asarray(dofs.carbody_yaw)]
-            rec["cv"][i] = np.column_stack([zc - l_c * pitch, zc + l_c * pitch])
-            rec["cl"][i] = np.column_stack([yc + l_c * yaw, yc - l_c * yaw])
-            rec["yw"][i] = qw[:, 0] - y_rail.mean(axis=1)
-            if progress is not None:
-                progress(step)
+        i = step
+        rec["t"][i] = t
+        rec["u"][i] = obs @ state.u
+        rec["v"][i] = obs @ state.v
+        rec["a"][i] = obs @ state.a
+        rec["p"][i] = p
+        rec["q"][i] = q_new
+        zc = qdd[np.asarray(dofs.carbody_z)]
+        pitch = qdd[np.asarray(dofs.carbody_pitch)]
+        yc = qdd[np.asarray(dofs.carbody_y)]
+        yaw = qdd[np.asarray(dofs.carbody_yaw)]
+        rec["cv"][i] = np.column_stack([zc - l_c * pitch, zc + l_c * pitch])
+        rec["cl"][i] = np.column_stack([yc + l_c * yaw, yc - l_c * yaw])
+        if progress is not None:
+            progress(step)
     if not np.isfinite(state.u).all():
         raise NumericalError(
             "non-finite structural state", time_s=setup.n_steps * dt, step=setup.n_steps
         )
     return FullHistory(
-        rec["t"], rec["u"], rec["v"], rec["a"], rec["p"], rec["q"], rec["cv"], rec["cl"], rec["yw"]
+        rec["t"], rec["u"], rec["v"], rec["a"], rec["p"], rec["q"], rec["cv"], rec["cl"]
     )

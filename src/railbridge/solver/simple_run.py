@@ -15,13 +15,15 @@ compliance A = B K_eff⁻¹ Bᵀ of the contact points the coupled equations are
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.sparse as sp
 from numpy.typing import NDArray
 
 from railbridge.errors import NumericalError
-from railbridge.solver.structural import NewmarkState, StructuralNewmark
+from railbridge.solver.structural import NewmarkState, StructuralNewmark, observation_rows
 from railbridge.solver.track_lines import TrackGeometry
 from railbridge.solver.zhai import ZhaiState, zhai_predict
 from railbridge.vehicle.static import GRAVITY_M_PER_S2
@@ -35,6 +37,7 @@ class SimpleHistory:
 
     time_s: NDArray
     structure_displacement: NDArray  # (n_t, n_observed)
+    structure_velocity: NDArray
     structure_acceleration: NDArray
     contact_force_N: NDArray  # (n_t, n_axles), downward on the track
     vehicle_displacement_m: NDArray  # (n_t, n_axles), sprung masses (zeros for forces)
@@ -49,16 +52,18 @@ def simulate_simple(
     speed_m_per_s: float,
     front_start_m: float,
     n_steps: int,
-    observe: NDArray,
+    observe: NDArray | sp.sparray,
     axle_loads_N: NDArray | None = None,
     sprung_mass_kg: NDArray | None = None,
     stiffness_N_per_m: NDArray | None = None,
     damping_N_s_per_m: NDArray | None = None,
-    record_every: int = 1,
+    progress: Callable[[int], None] | None = None,
 ) -> SimpleHistory:
     """Run moving forces (``axle_loads_N``) or sprung masses (``sprung_mass_kg`` & c.).
 
-    ``observe`` are reduced DOF indices whose displacement and acceleration are recorded.
+    ``observe``: sparse observation rows (n_observed × n_dofs), or reduced DOF indices;
+    their displacement, velocity and acceleration are recorded at every step.
+    ``progress(step)`` is called after every step.
     """
     sprung = sprung_mass_kg is not None
     offsets = np.asarray(axle_offsets_m, dtype=float)
@@ -77,10 +82,11 @@ def simulate_simple(
     veh = ZhaiState(np.zeros(n_ax), np.zeros(n_ax), np.zeros(n_ax))  # from static equilibrium
     p_prev = p_static.copy()
 
-    n_rec = n_steps // record_every + 1
-    obs = np.asarray(observe, dtype=np.int64)
-    rec_u = np.zeros((n_rec, obs.size))
-    rec_a = np.zeros((n_rec, obs.size))
+    n_rec = n_steps + 1
+    obs = observation_rows(observe, n)
+    rec_u = np.zeros((n_rec, obs.shape[0]))
+    rec_v = np.zeros((n_rec, obs.shape[0]))
+    rec_a = np.zeros((n_rec, obs.shape[0]))
     rec_p = np.zeros((n_rec, n_ax))
     rec_y = np.zeros((n_rec, n_ax))
     rec_ya = np.zeros((n_rec, n_ax))
@@ -123,12 +129,13 @@ def simulate_simple(
             raise NumericalError(
                 "non-finite response in the simple-vehicle run", time_s=t, step=step
             )
-        if step % record_every == 0:
-            i = step // record_every
-            times[i] = t
-            rec_u[i] = state.u[obs]
-            rec_a[i] = state.a[obs]
-            rec_p[i] = p_new
-            rec_y[i] = veh.x
-            rec_ya[i] = veh.a
-    return SimpleHistory(times, rec_u, rec_a, rec_p, rec_y, rec_ya)
+        times[step] = t
+        rec_u[step] = obs @ state.u
+        rec_v[step] = obs @ state.v
+        rec_a[step] = obs @ state.a
+        rec_p[step] = p_new
+        rec_y[step] = veh.x
+        rec_ya[step] = veh.a
+        if progress is not None:
+            progress(step)
+    return SimpleHistory(times, rec_u, rec_v, rec_a, rec_p, rec_y, rec_ya)

@@ -22,11 +22,11 @@ import numpy as np
 import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 from scipy.linalg.lapack import dpbtrs
 from scipy.sparse.csgraph import reverse_cuthill_mckee
 
-__all__ = ["NewmarkState", "StructuralNewmark"]
+__all__ = ["NewmarkState", "StructuralNewmark", "observation_rows"]
 
 _MAX_BANDWIDTH = 400  # above this a banded factor costs more than SuperLU's sparse one
 _FLUSH = 1e-150
@@ -141,3 +141,16 @@ class StructuralNewmark:
         """a₀ from the equation of motion, M a = f − C v − K u (one extra factorisation)."""
         rhs = load - self.damping @ v - self.stiffness @ u
         return spla.spsolve(self.mass.tocsc(), rhs)
+
+
+def observation_rows(observe: ArrayLike | sp.sparray, n_dofs: int) -> sp.csr_array:
+    """Observation rows as a sparse (n_observed × n_dofs) matrix.
+
+    ``observe`` is either such a matrix already, or DOF indices to pick (one row each).
+    """
+    if sp.issparse(observe):
+        return sp.csr_array(observe)
+    dofs = np.atleast_1d(np.asarray(observe, dtype=np.int64))
+    return sp.csr_array(
+        (np.ones(dofs.size), (np.arange(dofs.size), dofs)), shape=(dofs.size, n_dofs)
+    )

@@ -34,8 +34,8 @@ from numpy.typing import NDArray
 from railbridge.fem import Dof
 from railbridge.solver.moving_load import hermite_shape
 from railbridge.solver.structural import StructuralNewmark
-from railbridge.structure.build import RAIL_HALF_GAUGE_M
 from railbridge.structure.model import Structure
+from railbridge.track.builder import RAIL_HALF_GAUGE_M
 from railbridge.track.rail import rail_by_name
 
 __all__ = ["ContactRows", "TrackGeometry", "track_geometry"]

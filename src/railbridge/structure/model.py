@@ -9,7 +9,7 @@ distribution of its kinetic energy.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import scipy.sparse as sp
@@ -40,6 +40,7 @@ class Structure:
     rayleigh_modes_Hz: tuple[float, float]
     midspan_vertical_dof: NDArray  # (n_spans,) girder axis uz at mid-span
     midspan_lateral_dof: NDArray  # (n_spans,) girder axis uy at mid-span
+    bearing_damping_N_s_per_m: NDArray  # per bearing spring, as in ``damping``
 
     @property
     def n_dofs(self) -> int:
@@ -68,6 +69,96 @@ class Structure:
         red = self.reduced(full)
         return red[red >= 0]
 
+    @property
+    def bearing_labels(self) -> tuple[str, ...]:
+        """One label per bearing spring, like ``span1.fixed.z``."""
+        return self.full.bearings.labels
+
+    @property
+    def bearing_relative(self) -> sp.csr_array:
+        """Rows d = girder − pier of every bearing spring over the reduced DOFs (u_full = T u)."""
+        t_red = sp.csr_array(self.full.reduction.transformation)
+        b = self.full.bearings.springs
+        return sp.csr_array(
+            sp.vstack([t_red[[i]] - t_red[[j]] for i, j in zip(b.dof_i, b.dof_j, strict=True)])
+        )
+
+    @property
+    def observation_rows(self) -> sp.csr_array:
+        """What a run records of the structure: mid-span uz of every span, then mid-span uy,
+        then :attr:`bearing_relative` (the layout of :class:`railbridge.results.RunHistory`)."""
+        mid = np.concatenate([self.midspan_vertical_dof, self.midspan_lateral_dof])
+        select = sp.csr_array(
+            (np.ones(mid.size), (np.arange(mid.size), mid)), shape=(mid.size, self.n_dofs)
+        )
+        return sp.csr_array(sp.vstack([select, self.bearing_relative]))
+
+    def bearing_forces_from_relative(self, d_m: NDArray, v_m_per_s: NDArray) -> NDArray:
+        """Bearing forces K d + C ḋ from relative displacements and velocities (…, n_springs)."""
+        return d_m * self.full.bearings.springs.stiffness_N_per_m + v_m_per_s * (
+            self.bearing_damping_N_s_per_m
+        )
+
+    def bearing_forces(self, u: NDArray, v: NDArray) -> NDArray:
+        """Bearing forces K d + C ḋ (N) of the reduced state u, v (``(n,)`` or ``(n_t, n)``);
+        d = girder − pier, so z < 0 is compression."""
+        rel = self.bearing_relative
+        return self.bearing_forces_from_relative(
+            (rel @ np.asarray(u).T).T, (rel @ np.asarray(v).T).T
+        )
+
+    def with_bearing_damping(self, damping_N_s_per_m: NDArray) -> Structure:
+        """The same structure with new bearing damping coefficients (one per spring).
+
+        Mass, stiffness, modes and the Rayleigh coefficients do not depend on the bearing
+        damping, so only C is rebuilt: a speed sweep under the loop law (ω = 2π v / L_car)
+        reuses one assembled structure and its eigen-solution.
+        """
+        c_b = np.asarray(damping_N_s_per_m, dtype=float)
+        if c_b.shape != self.bearing_damping_N_s_per_m.shape:
+            raise ValueError(
+                f"bearing damping needs {self.bearing_damping_N_s_per_m.size} values, "
+                f"got {c_b.size}"
+            )
+        c = _damping_matrix(self.full, c_b, self.rayleigh_alpha_per_s, self.rayleigh_beta_s)
+        return replace(self, damping=c, bearing_damping_N_s_per_m=c_b)
+
+
+def _damping_matrix(
+    full: FullModel, bearing_damping: NDArray, alpha: float, beta: float
+) -> sp.csr_array:
+    """C = C_track + C_bearings + α M_bridge + β K_bridge in reduced DOFs."""
+    red = full.reduction
+    c_discrete = red.matrix(
+        sp.csr_array(full.track_damping + full.bearing_damping_matrix(bearing_damping))
+    )
+    c = c_discrete + alpha * red.matrix(full.bridge_mass) + beta * red.matrix(full.bridge_stiffness)
+    return sp.csr_array(c)
+
+
+def _midspan_dofs(full: FullModel, f2r: NDArray) -> tuple[NDArray, NDArray]:
+    """Reduced uz and uy DOFs of the girder axis at each mid-span."""
+    dm = full.dofmap
+    mid_v, mid_l = [], []
+    for ids, xs, xm in zip(
+        full.girder_nodes, full.girder_x_m, full.geometry.midspan_m, strict=True
+    ):
+        node = ids[int(np.argmin(np.abs(xs - xm)))]
+        mid_v.append(f2r[dm.dofs(np.array([node]), Dof.UZ)[0]])
+        mid_l.append(f2r[dm.dofs(np.array([node]), Dof.UY)[0]])
+    return np.array(mid_v), np.array(mid_l)
+
+
+def _rayleigh_modes(k: sp.csr_array, m: sp.csr_array, girder_z: NDArray) -> tuple[float, float]:
+    """Circular frequencies of the first two vertical girder modes of the whole structure."""
+    modes = lowest_modes(k, m, 16)
+    frac = energy_fractions(modes.shapes, m, girder_z)
+    vertical = np.flatnonzero((frac >= _VERTICAL_MODE_FRACTION) & (modes.frequencies_Hz > 0.01))[:2]
+    if vertical.size < 2:
+        raise RuntimeError("fewer than two vertical girder modes among the lowest 16")
+    w1, w2 = modes.angular_frequencies_rad_per_s[vertical]
+    return float(w1), float(w2)
+
 
 def build_structure(scenario: Scenario) -> Structure:
     """Assemble the reduced, damped track–bridge system of ``scenario``."""
@@ -77,44 +168,23 @@ def build_structure(scenario: Scenario) -> Structure:
     red = full.reduction
     k = red.matrix(full.stiffness)
     m = red.matrix(full.mass)
-    c_discrete = red.matrix(full.damping_discrete)
     f2r = -np.ones(red.n_full, dtype=np.int64)
     f2r[red.retained] = np.arange(red.n_reduced)
-    dm = full.dofmap
-    geo = full.geometry
-    mid_v, mid_l = [], []
-    for ids, xs, xm in zip(full.girder_nodes, full.girder_x_m, geo.midspan_m, strict=True):
-        node = ids[int(np.argmin(np.abs(xs - xm)))]
-        mid_v.append(f2r[dm.dofs(np.array([node]), Dof.UZ)[0]])
-        mid_l.append(f2r[dm.dofs(np.array([node]), Dof.UY)[0]])
+    mid_v, mid_l = _midspan_dofs(full, f2r)
+    c_b = np.asarray(full.bearings.springs.damping_N_s_per_m, dtype=float)
     partial = Structure(
-        full, m, c_discrete, k, f2r, 0.0, 0.0, (0.0, 0.0), np.array(mid_v), np.array(mid_l)
+        full, m, sp.csr_array(m.shape), k, f2r, 0.0, 0.0, (0.0, 0.0), mid_v, mid_l, c_b
     )
     # Rayleigh damping of the bridge on the first two vertical girder modes of the structure
-    modes = lowest_modes(k, m, 16)
-    girder_z = partial.group_dofs(NodeKind.GIRDER, Dof.UZ)
-    frac = energy_fractions(modes.shapes, m, girder_z)
-    vertical = np.flatnonzero((frac >= _VERTICAL_MODE_FRACTION) & (modes.frequencies_Hz > 0.01))[:2]
-    if vertical.size < 2:
-        raise RuntimeError("fewer than two vertical girder modes among the lowest 16")
-    w1, w2 = modes.angular_frequencies_rad_per_s[vertical]
+    w1, w2 = _rayleigh_modes(k, m, partial.group_dofs(NodeKind.GIRDER, Dof.UZ))
     zeta = scenario.bridge.damping_ratio
-    if zeta > 0.0:
-        alpha, beta = rayleigh_coefficients(w1, w2, zeta)
-    else:
-        alpha, beta = 0.0, 0.0
-    c = c_discrete + alpha * red.matrix(full.bridge_mass) + beta * red.matrix(full.bridge_stiffness)
-    return Structure(
-        full=full,
-        mass=m,
-        damping=sp.csr_array(c),
-        stiffness=k,
-        full_to_reduced=f2r,
+    alpha, beta = rayleigh_coefficients(w1, w2, zeta) if zeta > 0.0 else (0.0, 0.0)
+    return replace(
+        partial,
+        damping=_damping_matrix(full, c_b, alpha, beta),
         rayleigh_alpha_per_s=float(alpha),
         rayleigh_beta_s=float(beta),
         rayleigh_modes_Hz=(float(w1 / (2 * np.pi)), float(w2 / (2 * np.pi))),
-        midspan_vertical_dof=np.array(mid_v),
-        midspan_lateral_dof=np.array(mid_l),
     )
 
 

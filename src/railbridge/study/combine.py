@@ -20,38 +20,24 @@ from railbridge.params import scenario_to_toml
 from railbridge.study.execute import case_path, cases_folder, failed_path
 from railbridge.study.plan import StudyPlan, code_fingerprint, coordinate_name
 
-__all__ = ["combine_study", "lateral_acceleration_summary", "write_combined"]
-
-_LATERAL_ACC = "max_midspan_lateral_acceleration"
-
-
-def lateral_acceleration_summary(ds: xr.Dataset) -> xr.DataArray:
-    """max |mid-span lateral acceleration| over spans and time (the result has no summary)."""
-    values = np.abs(np.asarray(ds["bridge_midspan_lateral_acceleration"].values, dtype=float))
-    value = float(np.nanmax(values)) if np.any(np.isfinite(values)) else float("nan")
-    return xr.DataArray(
-        value,
-        attrs={"units": "m/s2", "long_name": "maximum absolute mid-span lateral acceleration"},
-    )
+__all__ = ["combine_study", "write_combined"]
 
 
 def _read_needed(path: Path, histories: tuple[str, ...]) -> xr.Dataset:
-    """Only the scalars, the lateral acceleration and the chosen histories, loaded.
+    """Only the scalar summaries and the chosen histories, loaded.
 
     The full result (wheel forces over time for every wheel) is ~10 MB for the default
     train; a 40-case study does not need it in memory to be combined.
     """
     with xr.open_dataset(path, engine="h5netcdf") as ds:
         keep = {name for name, var in ds.data_vars.items() if var.ndim == 0}
-        keep |= set(histories) | {"bridge_midspan_lateral_acceleration"}
+        keep |= set(histories)
         return ds[sorted(keep & set(ds.data_vars))].load()
 
 
 def _scalars(ds: xr.Dataset) -> dict[str, xr.DataArray]:
-    out = {name: var for name, var in ds.data_vars.items() if var.ndim == 0}
-    if _LATERAL_ACC not in out and "bridge_midspan_lateral_acceleration" in ds:
-        out[_LATERAL_ACC] = lateral_acceleration_summary(ds)
-    return out
+    """The case's scalar summaries (the indicator registry's, as its run wrote them)."""
+    return {name: var for name, var in ds.data_vars.items() if var.ndim == 0}
 
 
 def _coordinate(values: list) -> np.ndarray:

@@ -12,25 +12,18 @@ import numpy as np
 import xarray as xr
 from matplotlib.figure import Figure
 
-from railbridge.outputs import atomic_path
+from railbridge.indicators import Group, Indicator, by_group
+from railbridge.plot.save import save_figure
 
 __all__ = ["BRIDGE_INDICATORS", "plot_mpd", "plot_spd"]
 
-_DPI = 120
-
-#: (variable, panel title, unit shown, scale applied to the SI value)
-BRIDGE_INDICATORS: tuple[tuple[str, str, str, float], ...] = (
-    ("max_midspan_vertical_displacement", "mid-span vertical displacement", "mm", 1e3),
-    ("max_midspan_vertical_acceleration", "mid-span vertical acceleration", "m/s²", 1.0),
-    ("max_midspan_lateral_displacement", "mid-span lateral displacement", "mm", 1e3),
-    ("max_midspan_lateral_acceleration", "mid-span lateral acceleration", "m/s²", 1.0),
-)
+#: The panels of Figs 14-16: the bridge indicators of the registry.
+BRIDGE_INDICATORS: tuple[Indicator, ...] = by_group(Group.BRIDGE)
 
 
-def _save(fig: Figure, path: Path) -> Path:
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=_DPI)
-    return path
+def _panel(ind: Indicator) -> tuple[str, str, str, float]:
+    """(variable, panel title, unit shown, scale applied to the SI value) of a panel."""
+    return ind.name, ind.quantity, ind.table_units.replace("m/s2", "m/s²"), ind.display_scale
 
 
 def plot_spd(ds: xr.Dataset, out_dir: str | Path) -> Path:
@@ -38,7 +31,7 @@ def plot_spd(ds: xr.Dataset, out_dir: str | Path) -> Path:
     cases = sorted(set(ds.damage_case.values.tolist()))
     fig = Figure(figsize=(10.0, 7.5), layout="constrained")
     axes = fig.subplots(2, 2).ravel()
-    for ax, (var, title, unit, scale) in zip(axes, BRIDGE_INDICATORS, strict=True):
+    for ax, (var, title, unit, scale) in zip(axes, map(_panel, BRIDGE_INDICATORS), strict=True):
         if var not in ds:
             ax.set_visible(False)
             continue
@@ -58,7 +51,7 @@ def plot_spd(ds: xr.Dataset, out_dir: str | Path) -> Path:
         ax.grid(True, alpha=0.3)
     axes[0].legend(title="damage case", fontsize=8, ncols=2)
     fig.suptitle("Single-point bearing damage: bridge vibration vs damage rate (seed Fig 14)")
-    return _save(fig, Path(out_dir) / "fig14_spd_bridge.png")
+    return save_figure(fig, Path(out_dir) / "fig14_spd_bridge.png")
 
 
 def plot_mpd(ds: xr.Dataset, out_dir: str | Path, coords: list[str]) -> Path:
@@ -68,7 +61,7 @@ def plot_mpd(ds: xr.Dataset, out_dir: str | Path, coords: list[str]) -> Path:
     ys = np.array(sorted(set(ds[y_name].values.tolist())))
     fig = Figure(figsize=(16.0, 4.2), layout="constrained")
     axes = fig.subplots(1, len(BRIDGE_INDICATORS))
-    for ax, (var, title, unit, scale) in zip(axes, BRIDGE_INDICATORS, strict=True):
+    for ax, (var, title, unit, scale) in zip(axes, map(_panel, BRIDGE_INDICATORS), strict=True):
         if var not in ds:
             ax.set_visible(False)
             continue
@@ -88,4 +81,4 @@ def plot_mpd(ds: xr.Dataset, out_dir: str | Path, coords: list[str]) -> Path:
         ax.set_ylabel(f"{y_name.replace('rate_case', 'damage rate #')} [%]")
     a, b = (c.removeprefix("rate_case") for c in coords)
     fig.suptitle(f"Multi-point bearing damage #{a} + #{b}: bridge vibration (seed Figs 15-16)")
-    return _save(fig, Path(out_dir) / f"mpd_case{a}_case{b}_bridge.png")
+    return save_figure(fig, Path(out_dir) / f"mpd_case{a}_case{b}_bridge.png")

@@ -7,22 +7,25 @@ functions write it (atomically) as CSV or Markdown.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import xarray as xr
 
+from railbridge import outputs
+from railbridge.indicators import INDICATORS, Group, Indicator, by_group, find_indicator
 from railbridge.indices import STANDARD_GRAVITY
 from railbridge.outputs import atomic_path
 
 __all__ = [
-    "SENSITIVITY_INDICATORS",
     "TABLE4_INDICATORS",
     "case_summary",
     "is_mpd",
     "is_spd",
     "sensitivity",
+    "sensitivity_indicators",
     "sensitivity_markdown",
     "table4",
     "table4_markdown",
@@ -30,32 +33,28 @@ __all__ = [
     "write_text",
 ]
 
-#: Table 4 rows: (variable, indicator name, unit, scale applied to the SI value).
-TABLE4_INDICATORS: tuple[tuple[str, str, str, float], ...] = (
-    ("max_derailment_factor", "derailment factor", "1", 1.0),
-    (
-        "max_carbody_vertical_acceleration",
-        "carbody vertical acceleration",
-        "g",
-        1.0 / STANDARD_GRAVITY,
-    ),
-    ("max_wheel_unloading_rate", "wheel unloading rate", "1", 1.0),
-    ("max_wheelset_lateral_force", "wheelset lateral force", "kN", 1e-3),
+#: Table 4 rows, in the seed's order (names of the indicator registry).
+TABLE4_INDICATORS: tuple[str, ...] = (
+    "max_derailment_factor",
+    "max_carbody_vertical_acceleration",
+    "max_wheel_unloading_rate",
+    "max_wheelset_lateral_force",
 )
 _META = ("case_label", "case_hash", "case_status", "case_error")
 
-#: Indicators of the sensitivity table, bridge first: (variable, short column name).
-SENSITIVITY_INDICATORS: tuple[tuple[str, str], ...] = (
-    ("max_midspan_vertical_displacement", "vert. disp."),
-    ("max_midspan_vertical_acceleration", "vert. acc."),
-    ("max_midspan_lateral_displacement", "lat. disp."),
-    ("max_midspan_lateral_acceleration", "lat. acc."),
-    ("max_derailment_factor", "Q/P"),
-    ("max_wheel_unloading_rate", "ΔP/P"),
-    ("max_carbody_vertical_acceleration", "carbody vert."),
-    ("max_carbody_lateral_acceleration", "carbody lat."),
-    ("max_wheelset_lateral_force", "H"),
-)
+
+def sensitivity_indicators(
+    indicators: Sequence[Indicator] = INDICATORS,
+) -> tuple[Indicator, ...]:
+    """Indicators of the sensitivity table: the bridge's first, then the train's."""
+    return (*by_group(Group.BRIDGE, indicators), *by_group(Group.TRAIN, indicators))
+
+
+def _table4_scale(ind: Indicator) -> tuple[str, float]:
+    """Unit and scale of a Table 4 row: accelerations in g as in the seed, else display."""
+    if ind.in_g:
+        return "g", 1.0 / STANDARD_GRAVITY
+    return ind.table_units, ind.display_scale
 
 
 def _parameter_coords(ds: xr.Dataset) -> list[str]:
@@ -89,7 +88,7 @@ def case_summary(ds: xr.Dataset) -> pd.DataFrame:
     return pd.DataFrame(data)
 
 
-def table4(ds: xr.Dataset) -> pd.DataFrame:
+def table4(ds: xr.Dataset, indicators: Sequence[Indicator] = INDICATORS) -> pd.DataFrame:
     """The seed's Table 4 from a single-point study: indicator x damage case x damage rate.
 
     Columns: ``indicator``, ``unit``, ``damage_case``, then one column per damage rate
@@ -107,11 +106,13 @@ def table4(ds: xr.Dataset) -> pd.DataFrame:
     cases = sorted(set(ds.damage_case.values.tolist()))
     rates = sorted(set(ds.damage_rate.values.tolist()))
     rows = []
-    for var, indicator, unit, scale in TABLE4_INDICATORS:
+    for ind in (find_indicator(name, indicators) for name in TABLE4_INDICATORS):
+        var = ind.name
         if var not in ds:
             continue
+        unit, scale = _table4_scale(ind)
         for case in cases:
-            row = {"indicator": indicator, "unit": unit, "damage_case": int(case)}
+            row = {"indicator": ind.quantity, "unit": unit, "damage_case": int(case)}
             for rate in rates:
                 sel = (ds.damage_case == case) & (ds.damage_rate == rate)
                 values = ds[var].values[sel.values]
@@ -149,7 +150,7 @@ def _sensitivity_groups(ds: xr.Dataset) -> tuple[list[str], list[str], np.ndarra
     return rates, others, reference
 
 
-def sensitivity(ds: xr.Dataset) -> pd.DataFrame:
+def sensitivity(ds: xr.Dataset, indicators: Sequence[Indicator] = INDICATORS) -> pd.DataFrame:
     """Relative change of every indicator against the intact case, one row per case.
 
     .. math:: \\delta = (y_\\text{case} - y_\\text{intact}) / y_\\text{intact}
@@ -157,7 +158,7 @@ def sensitivity(ds: xr.Dataset) -> pd.DataFrame:
     The intact case has every damage rate (``damage_rate`` or each ``rate_case<N>``) 0 and
     the same other varied parameters (e.g. the same speed); the seed's conclusions
     (§5.2-5.3) are statements about the sign and size of these changes. Columns: the case
-    parameters, then one column per indicator of :data:`SENSITIVITY_INDICATORS` present in
+    parameters, then one column per indicator of :func:`sensitivity_indicators` present in
     ``ds`` (NaN for a failed case, one without an intact case, or an intact value of 0).
 
     Raises
@@ -169,7 +170,7 @@ def sensitivity(ds: xr.Dataset) -> pd.DataFrame:
     params = _parameter_coords(ds)
     data: dict[str, np.ndarray] = {name: ds[name].values for name in params}
     has_ref = reference >= 0
-    for var, _ in SENSITIVITY_INDICATORS:
+    for var in (ind.name for ind in sensitivity_indicators(indicators)):
         if var in ds:
             values = np.asarray(ds[var].values, dtype=float)
             change = np.full(values.shape, np.nan)
@@ -182,14 +183,20 @@ def sensitivity(ds: xr.Dataset) -> pd.DataFrame:
     return pd.DataFrame(data)
 
 
-def sensitivity_markdown(ds: xr.Dataset, table: pd.DataFrame) -> str:
+def sensitivity_markdown(
+    ds: xr.Dataset, table: pd.DataFrame, indicators: Sequence[Indicator] = INDICATORS
+) -> str:
     """The sensitivity table in per cent, each group led by its intact values.
 
     For a single-point study only the highest damage rate is shown (one row per damage case);
     otherwise every damaged case is.
     """
     rates, others, reference = _sensitivity_groups(ds)
-    present = [(v, name) for v, name in SENSITIVITY_INDICATORS if v in table.columns]
+    present = [
+        (ind.name, ind.short)
+        for ind in sensitivity_indicators(indicators)
+        if ind.name in table.columns
+    ]
     params = [p for p in _parameter_coords(ds) if p in table.columns]
     damaged = np.logical_or.reduce([table[r].to_numpy() > 0.0 for r in rates])
     shown = damaged.copy()
@@ -242,11 +249,8 @@ def table4_markdown(table: pd.DataFrame, *, digits: int = 5) -> str:
 
 
 def write_csv(table: pd.DataFrame, path: str | Path) -> Path:
-    """Write ``table`` as CSV atomically."""
-    path = Path(path)
-    with atomic_path(path) as tmp:
-        table.to_csv(tmp, index=False, float_format="%.10g")
-    return path
+    """Write ``table`` as CSV atomically, floats to ten significant digits."""
+    return outputs.write_csv(table, path, float_format="%.10g")
 
 
 def write_text(text: str, path: str | Path) -> Path:

@@ -10,8 +10,9 @@ from railbridge.errors import InputError
 from railbridge.fem import Dof
 from railbridge.params import scenario_from_dict
 from railbridge.results import check_schema
-from railbridge.solver.run import _train_axles, plan_run, run_scenario
+from railbridge.solver.run import plan_run, run_scenario
 from railbridge.solver.track_lines import track_geometry
+from railbridge.solver.trains import TRAIN_MODELS
 from railbridge.structure.model import build_structure
 
 # One car on the girder's track line; stiff bearings so that the girder ends do not step
@@ -129,7 +130,8 @@ def test_bearing_forces_balance_the_wheel_loads_on_the_girder(tiny):
     sc, ds = tiny
     t = ds.time.values
     structure = build_structure(sc)
-    offsets, train = _train_axles(sc)
+    part = TRAIN_MODELS[sc.train.model].build(sc, structure)
+    offsets, train = part.axle_offsets_m, part.vehicle
     plan = plan_run(sc, structure, offsets)
     geo = structure.full.geometry
     x = plan.leading_axle_start_m + offsets[:, None] + sc.train.speed_m_per_s * t[None, :]

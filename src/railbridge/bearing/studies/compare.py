@@ -29,10 +29,11 @@ from enum import StrEnum
 import numpy as np
 import xarray as xr
 
-from railbridge.bearing.laws import damaged_stiffness, loss_factor_damping, slope_angle_damping
+from railbridge.bearing.law_objects import LawParameters, bearing_law
+from railbridge.bearing.laws import damaged_stiffness
+from railbridge.fem.newmark import newmark_linear
 from railbridge.fem.planar_beam import uniform_planar_beam
 from railbridge.params.scenario import BearingLaw
-from railbridge.solver.newmark import newmark_linear
 
 __all__ = ["CompareSetup", "DamagedSupport", "run_compare"]
 
@@ -112,13 +113,9 @@ def _support_properties(setup: CompareSetup, law: BearingLaw) -> tuple[np.ndarra
         dtype=float,
     )
     k = damaged_stiffness(setup.bearing_stiffness_N_per_m, mu)
-    if law is BearingLaw.LINEAR:
-        c = np.zeros_like(k)
-    elif law is BearingLaw.SLOPE_ANGLE:
-        c = slope_angle_damping(k, math.radians(setup.slope_angle_deg))
-    else:
-        c = loss_factor_damping(setup.loss_factor, k, setup.frequency_rad_per_s)
-    return k, c
+    # the loop law is evaluated at the excitation frequency (seed eq 2)
+    parameters = LawParameters(setup.loss_factor, setup.frequency_rad_per_s, setup.slope_angle_deg)
+    return k, bearing_law(law).damping(k, parameters)
 
 
 def _amplitude_spectrum(signal: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:

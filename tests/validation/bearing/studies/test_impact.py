@@ -5,7 +5,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from railbridge.bearing.impact import ImpactReference, ImpactSetup, closed_form_sdof, run_impact
+from railbridge.bearing.studies.impact import (
+    ImpactReference,
+    ImpactSetup,
+    closed_form_sdof,
+    run_impact,
+)
 from railbridge.params.scenario import BearingLaw
 
 

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import scipy.linalg
 
-from railbridge.bearing.compare import CompareSetup, run_compare
+from railbridge.bearing.studies.compare import CompareSetup, run_compare
 from railbridge.fem.planar_beam import uniform_planar_beam
 
 

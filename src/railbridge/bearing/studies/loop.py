@@ -17,14 +17,8 @@ from dataclasses import dataclass, replace
 import numpy as np
 import xarray as xr
 
-from railbridge.bearing.laws import (
-    damaged_stiffness,
-    dissipated_energy,
-    harmonic_loop,
-    loop_area,
-    loss_factor_damping,
-    slope_angle_damping,
-)
+from railbridge.bearing.law_objects import LawParameters, bearing_law
+from railbridge.bearing.laws import damaged_stiffness, dissipated_energy, harmonic_loop, loop_area
 from railbridge.params.scenario import BearingLaw
 
 __all__ = ["LoopSetup", "run_loops"]
@@ -66,11 +60,8 @@ class LoopSetup:
 
 
 def _damping(setup: LoopSetup, law: BearingLaw, k_d: np.ndarray) -> np.ndarray:
-    if law is BearingLaw.LINEAR:
-        return np.zeros_like(k_d)
-    if law is BearingLaw.SLOPE_ANGLE:
-        return slope_angle_damping(k_d, math.radians(setup.slope_angle_deg))
-    return loss_factor_damping(setup.loss_factor, k_d, setup.frequency_rad_per_s)
+    parameters = LawParameters(setup.loss_factor, setup.frequency_rad_per_s, setup.slope_angle_deg)
+    return bearing_law(law).damping(k_d, parameters)
 
 
 def run_loops(setup: LoopSetup | None = None) -> xr.Dataset:

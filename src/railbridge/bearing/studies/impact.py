@@ -4,7 +4,7 @@ Zhuang's test (seed ref [11]): a 100 kg mass block on a laminated rubber bearing
 modulus 584 MPa is struck by a 10 kN impact; the frequency and the attenuation rate of the
 free vibration are measured. Here the bearing is the seed's damage model in the vertical
 direction, K_d = (1 − μ) E A / T_r and C from the chosen law, the impact a half-sine pulse,
-and the response is integrated in time (Newmark, :mod:`railbridge.solver.newmark`). The
+and the response is integrated in time (Newmark, :mod:`railbridge.fem.newmark`). The
 frequency and the decay are then read off the simulated signal, like in a test, and set next
 to the closed-form single-degree-of-freedom values
 
@@ -30,9 +30,10 @@ import numpy as np
 import xarray as xr
 from numpy.typing import NDArray
 
-from railbridge.bearing.laws import damaged_stiffness, loss_factor_damping, slope_angle_damping
+from railbridge.bearing.law_objects import LawParameters, bearing_law
+from railbridge.bearing.laws import damaged_stiffness
+from railbridge.fem.newmark import newmark_linear
 from railbridge.params.scenario import BearingLaw
-from railbridge.solver.newmark import newmark_linear
 
 __all__ = [
     "ImpactReference",
@@ -100,15 +101,13 @@ def _stiffness_damping(setup: ImpactSetup) -> tuple[NDArray, NDArray]:
     mu = np.asarray(setup.damage_rates)
     k0 = setup.intact_stiffness_N_per_m
     k = damaged_stiffness(k0, mu)
-    if setup.law is BearingLaw.LINEAR:
-        return k, np.zeros_like(k)
-    if setup.law is BearingLaw.SLOPE_ANGLE:
-        return k, slope_angle_damping(k, math.radians(setup.slope_angle_deg))
+    # the loop law's reference frequency; the other laws do not read it
     if setup.reference is ImpactReference.NATURAL:
         omega = np.sqrt(k / setup.mass_kg)
     else:
         omega = np.full_like(k, math.sqrt(k0 / setup.mass_kg))
-    return k, loss_factor_damping(setup.loss_factor, k, omega)
+    parameters = LawParameters(setup.loss_factor, omega, setup.slope_angle_deg)
+    return k, bearing_law(setup.law).damping(k, parameters)
 
 
 def closed_form_sdof(mass_kg: float, stiffness: NDArray, damping: NDArray) -> dict[str, NDArray]:

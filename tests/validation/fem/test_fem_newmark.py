@@ -7,8 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from railbridge.bearing.impact import free_vibration_peaks
-from railbridge.solver.newmark import newmark_linear
+from railbridge.bearing.studies.impact import free_vibration_peaks
+from railbridge.fem.newmark import newmark_linear
 
 
 def _step_response_period(omega_dt: float, n_periods: int = 30) -> float:

@@ -1,19 +1,17 @@
-"""Tables and CSV files of the bearing-model studies (compute stays in loop/impact/compare)."""
+"""Tables of the bearing-model studies (compute stays in loop/impact/compare).
+
+The tables are written with :func:`railbridge.outputs.write_csv`.
+"""
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import pandas as pd
 import xarray as xr
-
-from railbridge.outputs import atomic_path
 
 __all__ = [
     "compare_summary",
     "impact_summary",
     "loop_summary",
-    "write_csv",
 ]
 
 
@@ -64,10 +62,3 @@ def compare_summary(ds: xr.Dataset) -> pd.DataFrame:
         columns[f"{name}_{linear}_{unit}"] = peak.sel(law=linear).values
         columns[f"{name}_ratio"] = (peak.sel(law=proposed) / peak.sel(law=linear)).values
     return pd.DataFrame(columns)
-
-
-def write_csv(df: pd.DataFrame, path: Path) -> Path:
-    """Write ``df`` to ``path`` atomically, without the index."""
-    with atomic_path(path) as tmp:
-        df.to_csv(tmp, index=False)
-    return path

@@ -1,0 +1,249 @@
+"""The indicator registry: one table of every scalar summary a run reports (DESIGN §3.8, §5).
+
+Each :class:`Indicator` names its summary variable (``max_*``), the result variables it
+reduces, the reduction, its SI units and long name, how tables show it (label, short column
+name, display scale and units) and the limit shown beside it. Everything that reports a
+summary reads this table: :func:`railbridge.results.add_summaries` (the ``max_*`` variables
+of every result file), the ``railbridge run`` table (:func:`indicator_table`), the study's
+Table 4 and sensitivity table (:mod:`railbridge.study.report`) and the study figures
+(:mod:`railbridge.study.figures`). Combining a study reads the summaries the case files
+already hold.
+
+Adding an indicator is one row here (and its source variable in the result). Functions
+take ``indicators=`` so that a caller (or a test) can pass an extended table without a
+global registry.
+
+Limits are the values the tables have always shown: Q/P 0.8 and ΔP/P 0.6 (TB 10621-2014 /
+EN 14363 style safety limits, parameters.md §6), carbody 1.3 m/s² vertical and 1.0 m/s²
+lateral (comfort, parameters.md §6), deck acceleration 5 m/s² (EN 1990 A2.4.4.2.1, direct
+fastening). Track-type and axle-load dependent limits belong to the scenario's case.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from enum import StrEnum
+
+import numpy as np
+import xarray as xr
+
+from railbridge.indices import STANDARD_GRAVITY
+
+__all__ = [
+    "INDICATORS",
+    "Group",
+    "Indicator",
+    "Reduction",
+    "by_group",
+    "find_indicator",
+    "indicator_table",
+    "summarise",
+]
+
+
+class Reduction(StrEnum):
+    """How an indicator reduces its source histories to one number (NaNs skipped)."""
+
+    MAX = "max"
+    ABSMAX = "absmax"
+    MIN = "min"
+
+
+class Group(StrEnum):
+    """What an indicator speaks about."""
+
+    TRAIN = "train"
+    BRIDGE = "bridge"
+
+
+@dataclass(frozen=True)
+class Indicator:
+    """One scalar summary of a run (module docstring)."""
+
+    name: str
+    sources: tuple[str, ...]
+    reduction: Reduction
+    units: str
+    long_name: str
+    label: str
+    short: str
+    group: Group
+    display_scale: float = 1.0
+    display_units: str = ""
+    limit: float | None = None  # in display units
+    in_g: bool = False  # an acceleration the seed's Table 4 gives in g
+
+    @property
+    def quantity(self) -> str:
+        """What is measured, e.g. "carbody vertical acceleration" (the long name without
+        "maximum (absolute)"), for table rows and figure titles."""
+        return self.long_name.removeprefix("maximum ").removeprefix("absolute ")
+
+    @property
+    def table_units(self) -> str:
+        """Units of the displayed value ("1" when dimensionless)."""
+        return self.display_units or self.units
+
+    def value(self, ds: xr.Dataset) -> float:
+        """The reduced value of ``ds`` (NaN when no source value is finite)."""
+        parts = [np.asarray(ds[s].values, dtype=float).ravel() for s in self.sources]
+        values = np.concatenate(parts) if parts else np.empty(0)
+        if self.reduction is Reduction.ABSMAX:
+            values = np.abs(values)
+        if not np.any(np.isfinite(values)):
+            return float("nan")
+        return float(np.nanmin(values) if self.reduction is Reduction.MIN else np.nanmax(values))
+
+
+#: The registry, in the order of the ``railbridge run`` table.
+INDICATORS: tuple[Indicator, ...] = (
+    Indicator(
+        "max_derailment_factor",
+        ("derailment_factor",),
+        Reduction.MAX,
+        "1",
+        "maximum derailment factor",
+        "derailment factor Q/P",
+        "Q/P",
+        Group.TRAIN,
+        limit=0.8,
+    ),
+    Indicator(
+        "max_wheel_unloading_rate",
+        ("wheel_unloading_rate",),
+        Reduction.MAX,
+        "1",
+        "maximum wheel unloading rate",
+        "wheel unloading rate",
+        "ΔP/P",
+        Group.TRAIN,
+        limit=0.6,
+    ),
+    Indicator(
+        "max_wheelset_lateral_force",
+        ("wheelset_lateral_force",),
+        Reduction.ABSMAX,
+        "N",
+        "maximum absolute wheelset lateral force",
+        "wheelset lateral force",
+        "H",
+        Group.TRAIN,
+        display_scale=1e-3,
+        display_units="kN",
+    ),
+    Indicator(
+        "max_carbody_vertical_acceleration",
+        ("carbody_vertical_acceleration",),
+        Reduction.ABSMAX,
+        "m/s2",
+        "maximum absolute carbody vertical acceleration",
+        "carbody vertical acc.",
+        "carbody vert.",
+        Group.TRAIN,
+        display_units="m/s2",
+        limit=1.3,
+        in_g=True,
+    ),
+    Indicator(
+        "max_carbody_lateral_acceleration",
+        # both bogie positions, as the summary has always been computed
+        ("carbody_lateral_acceleration", "carbody_lateral_acceleration_rear"),
+        Reduction.ABSMAX,
+        "m/s2",
+        "maximum absolute carbody lateral acceleration",
+        "carbody lateral acc.",
+        "carbody lat.",
+        Group.TRAIN,
+        display_units="m/s2",
+        limit=1.0,
+    ),
+    Indicator(
+        "max_midspan_vertical_displacement",
+        ("bridge_midspan_vertical_displacement",),
+        Reduction.ABSMAX,
+        "m",
+        "maximum absolute mid-span vertical displacement",
+        "mid-span vertical disp.",
+        "vert. disp.",
+        Group.BRIDGE,
+        display_scale=1e3,
+        display_units="mm",
+    ),
+    Indicator(
+        "max_midspan_vertical_acceleration",
+        ("bridge_midspan_vertical_acceleration",),
+        Reduction.ABSMAX,
+        "m/s2",
+        "maximum absolute mid-span vertical acceleration",
+        "mid-span vertical acc.",
+        "vert. acc.",
+        Group.BRIDGE,
+        display_units="m/s2",
+        limit=5.0,
+    ),
+    Indicator(
+        "max_midspan_lateral_displacement",
+        ("bridge_midspan_lateral_displacement",),
+        Reduction.ABSMAX,
+        "m",
+        "maximum absolute mid-span lateral displacement",
+        "mid-span lateral disp.",
+        "lat. disp.",
+        Group.BRIDGE,
+        display_scale=1e3,
+        display_units="mm",
+    ),
+    Indicator(
+        "max_midspan_lateral_acceleration",
+        ("bridge_midspan_lateral_acceleration",),
+        Reduction.ABSMAX,
+        "m/s2",
+        "maximum absolute mid-span lateral acceleration",
+        "mid-span lateral acc.",
+        "lat. acc.",
+        Group.BRIDGE,
+        display_units="m/s2",
+    ),
+)
+
+
+def find_indicator(name: str, indicators: Sequence[Indicator] = INDICATORS) -> Indicator:
+    """The indicator called ``name``; KeyError listing the known names otherwise."""
+    for ind in indicators:
+        if ind.name == name:
+            return ind
+    raise KeyError(f"unknown indicator {name!r}; known: {', '.join(i.name for i in indicators)}")
+
+
+def by_group(group: Group, indicators: Sequence[Indicator] = INDICATORS) -> tuple[Indicator, ...]:
+    """The indicators of one group, in registry order."""
+    return tuple(i for i in indicators if i.group is group)
+
+
+def summarise(
+    ds: xr.Dataset, indicators: Sequence[Indicator] = INDICATORS
+) -> dict[str, xr.DataArray]:
+    """Every indicator whose sources are all in ``ds``, as scalar DataArrays with attrs."""
+    return {
+        ind.name: xr.DataArray(
+            ind.value(ds), attrs={"units": ind.units, "long_name": ind.long_name}
+        )
+        for ind in indicators
+        if all(s in ds for s in ind.sources)
+    }
+
+
+def indicator_table(ds: xr.Dataset, indicators: Sequence[Indicator] = INDICATORS) -> str:
+    """The ``railbridge run`` table: label, value in display units, unit, limit."""
+    lines = [f"{'indicator':28s} {'value':>12s}  {'unit':5s} {'limit':>7s}"]
+    for ind in indicators:
+        if ind.name not in ds:
+            continue
+        value = float(ds[ind.name]) * ind.display_scale
+        lim = f"{ind.limit:g}" if ind.limit is not None else "-"
+        lines.append(f"{ind.label:28s} {value:12.5g}  {ind.display_units:5s} {lim:>7s}")
+        if ind.in_g:
+            g = float(ds[ind.name]) / STANDARD_GRAVITY
+            lines.append(f"{'  (' + ind.label.removesuffix(' acc.') + ', in g)':28s} {g:12.5g}  g")
+    return "\n".join(lines)

@@ -1,0 +1,166 @@
+"""What every track builder shares: the deck it sits on, its FE rails, and what it tells the solver.
+
+A track type is one builder class (``SlabTrack`` in :mod:`railbridge.track.slab_track`,
+``BallastedTrack`` in :mod:`railbridge.track.ballasted_track`, ``NoTrack`` in
+:mod:`railbridge.track.no_track`) with the interface of :class:`TrackBuilder`; the coupling
+layer (:mod:`railbridge.structure.build`) picks one through its table by ``track.model``.
+The builder is made from the track record and the :class:`DeckLine`, tells the bridge
+where the girder needs stations, adds its nodes, then its elements, and reports the rails
+the wheels run on and the rail-support values the solver's reduced track needs.
+
+FE rails (both track types with rails): two 3D beams at y = track ± :data:`RAIL_HALF_GAUGE_M`
+over the bridge and an FE approach of ``fe_approach_length_m`` + ``fe_buffer_length_m``
+beyond each end, clamped at their far ends; wheels use them only inside the approach
+(:func:`fe_extent`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Protocol
+
+import numpy as np
+from numpy.typing import NDArray
+
+from railbridge.fem.parts import ModelParts, NodeKind
+from railbridge.params.scenario import TrackConfig
+from railbridge.track.rail import rail_beam_section, rail_by_name
+
+__all__ = [
+    "RAIL_HALF_GAUGE_M",
+    "DeckLine",
+    "FeExtent",
+    "Girders",
+    "RailSupportSpec",
+    "TrackBuilder",
+    "add_rail_elements",
+    "add_rail_nodes",
+    "fe_extent",
+]
+
+#: Lateral position of the rail axes from the track centre: the nominal contact points of
+#: the rolling circles (parameters.md §1), so contact forces act on the rail axis line.
+RAIL_HALF_GAUGE_M = 0.7465
+
+
+@dataclass(frozen=True)
+class DeckLine:
+    """Where the track lies: girder extents along x, the track's lateral offset, deck level."""
+
+    girder_start_m: NDArray  # (n_spans,)
+    girder_end_m: NDArray
+    girder_length_m: float
+    track_y_m: float
+    deck_z_m: float = 0.0
+
+    @property
+    def bridge_start_m(self) -> float:
+        """x of the first girder's start."""
+        return float(self.girder_start_m[0])
+
+    @property
+    def bridge_end_m(self) -> float:
+        """x of the last girder's end."""
+        return float(self.girder_end_m[-1])
+
+
+@dataclass(frozen=True)
+class Girders:
+    """Girder axis stations the track ties to: per span, node ids and their x, by x."""
+
+    node_ids: tuple[NDArray, ...]
+    x_m: tuple[NDArray, ...]
+
+
+@dataclass(frozen=True)
+class RailSupportSpec:
+    """Discrete rail supports of a track, per rail: spacing and stiffness/damping per support.
+
+    The solver smears them into a beam on an elastic foundation for the reduced track off
+    the FE window (:mod:`railbridge.solver.reduced_track`).
+    """
+
+    spacing_m: float
+    vertical_stiffness_N_per_m: float
+    vertical_damping_N_s_per_m: float
+    lateral_stiffness_N_per_m: float
+    lateral_damping_N_s_per_m: float
+
+
+@dataclass(frozen=True)
+class FeExtent:
+    """FE rail extent: ``wheel_range_m`` the wheels use; rails end at ``lo_m``/``hi_m``."""
+
+    wheel_range_m: tuple[float, float]
+    lo_m: float
+    hi_m: float
+
+
+def fe_extent(track: TrackConfig, deck: DeckLine) -> FeExtent:
+    """The FE approach beyond each bridge end and the clamped buffer beyond it."""
+    wheel_range = (
+        deck.bridge_start_m - track.fe_approach_length_m,
+        deck.bridge_end_m + track.fe_approach_length_m,
+    )
+    return FeExtent(
+        wheel_range,
+        wheel_range[0] - track.fe_buffer_length_m,
+        wheel_range[1] + track.fe_buffer_length_m,
+    )
+
+
+class TrackBuilder(Protocol):
+    """The interface of a track type's builder (module docstring).
+
+    After :meth:`add_nodes`: ``rail_nodes`` (left, right rail node ids by x, or None for no
+    rails) and ``rail_x_m``. Always: ``rail_axis_z_m`` (height of the line the wheels act
+    on), ``wheel_range_m`` and ``rail_support`` (None without discrete rail supports).
+    """
+
+    rail_nodes: tuple[NDArray, NDArray] | None
+    rail_x_m: NDArray | None
+    rail_axis_z_m: float
+    wheel_range_m: tuple[float, float]
+    rail_support: RailSupportSpec | None
+
+    def girder_stations(self, span: int) -> NDArray:
+        """x positions where span ``span`` needs a girder node (the track ties there)."""
+        ...
+
+    def add_nodes(self, parts: ModelParts) -> None:
+        """Phase 1: add the track's nodes."""
+        ...
+
+    def add_elements(self, parts: ModelParts, girders: Girders) -> None:
+        """Phase 2: add the track's elements, supports and ties to the girders."""
+        ...
+
+
+def add_rail_nodes(
+    parts: ModelParts, rail_x_m: NDArray, track_y_m: float, axis_z_m: float
+) -> tuple[NDArray, NDArray]:
+    """Nodes of the left (+y) and right rail at ``rail_x_m``."""
+    return tuple(
+        parts.add_nodes(
+            np.column_stack(
+                [
+                    rail_x_m,
+                    np.full_like(rail_x_m, track_y_m + side),
+                    np.full_like(rail_x_m, axis_z_m),
+                ]
+            ),
+            6,
+            NodeKind.RAIL,
+        )
+        for side in (RAIL_HALF_GAUGE_M, -RAIL_HALF_GAUGE_M)
+    )
+
+
+def add_rail_elements(
+    parts: ModelParts, track: TrackConfig, rail_nodes: tuple[NDArray, NDArray]
+) -> None:
+    """Rail beam elements, both far ends clamped."""
+    section = rail_beam_section(rail_by_name(track.rail))
+    for ids in rail_nodes:
+        parts.add_beams(ids, np.array([0.0, 0.0, 1.0]), section)
+        parts.fix(parts.dm.node_dofs(ids[[0, -1]]))  # clamped far ends
