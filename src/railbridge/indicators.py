@@ -209,7 +209,14 @@ INDICATORS: tuple[Indicator, ...] = (
 
 
 def find_indicator(name: str, indicators: Sequence[Indicator] = INDICATORS) -> Indicator:
-    """The indicator called ``name``; KeyError listing the known names otherwise."""
+    """The indicator called ``name``; KeyError listing the known names otherwise.
+
+    Examples
+    --------
+    >>> ind = find_indicator("max_midspan_vertical_displacement")
+    >>> ind.units, ind.display_units, ind.quantity
+    ('m', 'mm', 'mid-span vertical displacement')
+    """
     for ind in indicators:
         if ind.name == name:
             return ind

@@ -273,6 +273,24 @@ def _sperling(acc: NDArray, dt_out: float, axis: Axis) -> NDArray:
     )
 
 
+def _run_attrs(structure: Any, dt: float, k: int, deck_cut: float) -> dict[str, Any]:
+    """Dataset attrs of a run: the integration step, the filters used, the structure."""
+    dt_out = dt * k
+    return {
+        "integration_time_step_s": dt,
+        "output_filter": f"zero-phase 4th-order Butterworth low-pass at "
+        f"{0.4 / dt_out:g} Hz before decimation to {dt_out:g} s"
+        if k > 1
+        else "none",
+        "deck_acceleration_filter": f"zero-phase 4th-order Butterworth low-pass at "
+        f"{deck_cut:g} Hz (max(30 Hz, 1.5 f1))",
+        "carbody_acceleration_location": "above the front bogie centre (rear in *_rear)",
+        "derailment_factor_evaluation": f"NaN where P < {FLIGHT_FRACTION:g} P0 (flight)",
+        "rayleigh_modes_Hz": list(structure.rayleigh_modes_Hz),
+        "n_structure_dofs": structure.n_dofs,
+    }
+
+
 def assemble_result(
     history: RunHistory,
     structure: Any,
@@ -360,7 +378,7 @@ def assemble_result(
         "N",
         "bearing force K d + C dd/dt, d = girder - pier (z < 0: compression)",
     )
-    ds = make_result(
+    return make_result(
         time_s=t_out,
         n_spans=n_spans,
         n_cars=history.n_cars,
@@ -377,18 +395,5 @@ def assemble_result(
             )
         },
         indicators=indicators,
-        attrs={
-            "integration_time_step_s": dt,
-            "output_filter": f"zero-phase 4th-order Butterworth low-pass at "
-            f"{0.4 / dt_out:g} Hz before decimation to {dt_out:g} s"
-            if k > 1
-            else "none",
-            "deck_acceleration_filter": f"zero-phase 4th-order Butterworth low-pass at "
-            f"{deck_cut:g} Hz (max(30 Hz, 1.5 f1))",
-            "carbody_acceleration_location": "above the front bogie centre (rear in *_rear)",
-            "derailment_factor_evaluation": f"NaN where P < {FLIGHT_FRACTION:g} P0 (flight)",
-            "rayleigh_modes_Hz": list(structure.rayleigh_modes_Hz),
-            "n_structure_dofs": structure.n_dofs,
-        },
+        attrs=_run_attrs(structure, dt, k, deck_cut),
     )
-    return ds

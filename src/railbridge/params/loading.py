@@ -151,6 +151,16 @@ def load_scenario(path: str | Path | None) -> Scenario:
     ------
     InputError
         Missing or unreadable file, TOML syntax error, or a validation error.
+
+    Examples
+    --------
+    >>> sc = load_scenario(None)  # the built-in default case
+    >>> sc.train.n_cars, sc.train.speed_km_per_h, sc.track.model.value
+    (8, 350.0, 'slab')
+    >>> load_scenario("no/such/file.toml")
+    Traceback (most recent call last):
+    ...
+    railbridge.errors.InputError: no/such/file.toml: scenario file not found
     """
     if path is None:
         return default_scenario()

@@ -104,6 +104,204 @@ def _irregularity_at(setup: FullRunSetup, x: NDArray, travelled: NDArray):
     return z, y, dz, dy
 
 
+def _static_start(train: Train, system, setup: FullRunSetup, p0: NDArray):
+    """Vehicle state and rail-support deflection of static equilibrium on the reduced track
+    (all wheels start off the FE rails)."""
+    kv = setup.vertical_support.stiffness_N_per_m if setup.vertical_support else math.inf
+    z_static = -p0 / kv if math.isfinite(kv) else np.zeros_like(p0)
+    q = np.zeros(system.n_dof)
+    shift = float(z_static.mean())
+    for name in ("carbody_z", "bogie_z", "wheelset_z"):
+        q[np.asarray(getattr(train.dofs, name)).ravel()] = shift
+    return ZhaiState(q, np.zeros_like(q), np.zeros_like(q)), z_static
+
+
+def _support_terms(sup: RailSupport | None) -> tuple[float, float, float]:
+    """Stiffness, mass and damping of a rail support (rigid: k = ∞)."""
+    if sup is None:
+        return math.inf, 1.0, 0.0
+    return sup.stiffness_N_per_m, sup.mass_kg, sup.damping_N_s_per_m
+
+
+def _vertical_contact(
+    p_prev: NDArray,
+    a_vv: NDArray,
+    series: NDArray,
+    rail_z_fixed: NDArray,
+    delta0: NDArray,
+    wheel_z: NDArray,
+    g_hertz: float,
+) -> tuple[NDArray, NDArray]:
+    """Newton on the Hertz forces P of every wheelset (2 × 2, inverted in closed form).
+
+    Rail displacement w = w_fixed − A ΔP − series·P, compression δ = δ₀ + w − z_wheel,
+    P = (δ⁺/G)^{3/2}. Returns ΔP = P − P_prev and δ at the converged P.
+    """
+    p = p_prev.copy()
+    series_l, series_r = series[:, 0], series[:, 1]
+    a11, a12, a21, a22 = a_vv[:, 0, 0], a_vv[:, 0, 1], a_vv[:, 1, 0], a_vv[:, 1, 1]
+    for _ in range(_NEWTON_ITERATIONS):
+        dp = p - p_prev
+        w_rail = rail_z_fixed - np.einsum("nab,nb->na", a_vv, dp) - series * p
+        delta = delta0 + w_rail - wheel_z
+        pos = np.maximum(delta, 0.0)
+        h = (pos / g_hertz) ** 1.5
+        dh = 1.5 * np.sqrt(pos) / g_hertz**1.5
+        # J = I + diag(dh) (A + diag(series)); solve J Δ = p − h
+        j11 = 1.0 + dh[:, 0] * (a11 + series_l)
+        j12 = dh[:, 0] * a12
+        j21 = dh[:, 1] * a21
+        j22 = 1.0 + dh[:, 1] * (a22 + series_r)
+        r1, r2 = p[:, 0] - h[:, 0], p[:, 1] - h[:, 1]
+        det = j11 * j22 - j12 * j21
+        p = np.maximum(
+            p - np.column_stack([(j22 * r1 - j12 * r2) / det, (j11 * r2 - j21 * r1) / det]), 0.0
+        )
+    dp = p - p_prev
+    w_rail = rail_z_fixed - np.einsum("nab,nb->na", a_vv, dp) - series * p
+    return dp, delta0 + w_rail - wheel_z
+
+
+@dataclass
+class _LateralSupports:
+    """Lateral SDOF rail supports, integrated implicitly (Newmark, like the structure),
+    because the creep force couples them to the wheel like a stiff damper (f22 / v ≈
+    8e4 N s/m on ~70 kg). State (n_ws, 2): displacement, velocity, acceleration."""
+
+    k: float
+    m: float
+    c: float
+    ys: NDArray
+    vs: NDArray
+    acc: NDArray
+
+    def predict(self, c, q_prev: NDArray, one_minus: NDArray, alpha: NDArray):
+        """Support motion under the previous force share, its compliance and series term."""
+        a0, a1, a2, a3, a4, a5 = c
+        k_eff = self.k + a1 * self.c + a0 * self.m
+        hist = self.m * (a0 * self.ys + a2 * self.vs + a3 * self.acc) + self.c * (
+            a1 * self.ys + a4 * self.vs + a5 * self.acc
+        )
+        ys_star = (one_minus * q_prev + hist) / k_eff
+        vs_star = a1 * (ys_star - self.ys) - a4 * self.vs - a5 * self.acc
+        return ys_star, vs_star, one_minus**2 / k_eff, 2.0 * alpha[:, None] * one_minus / self.k
+
+    def update(self, c, dt: float, ys_star: NDArray, one_minus: NDArray, dq: NDArray) -> None:
+        """Newmark update with the force change ΔQ of the step."""
+        a0, a1, a2, a3, _, _ = c
+        k_eff = self.k + a1 * self.c + a0 * self.m
+        ys_new = ys_star + one_minus * dq / k_eff
+        acc_new = a0 * (ys_new - self.ys) - a2 * self.vs - a3 * self.acc
+        self.vs = self.vs + 0.5 * dt * (self.acc + acc_new)
+        self.ys, self.acc = ys_new, acc_new
+
+
+def _lateral_contact(
+    law, creep_ref, delta, base, c_dyn, series_y, q_prev, qw, qwd, cpd, yaw_rel, a1, v
+):
+    """Quasi-Newton on the lateral forces Q with the rail's lateral compliance at the contact
+    (FE Green's functions and the implicit rail supports); returns the wheelset forces of
+    the final evaluation. ``base`` = (y, ẏ) of the rail at the contact before ΔQ."""
+    y_base, yd_base = base
+    q_new = q_prev.copy()
+    # _LATERAL_ITERATIONS quasi-Newton updates of Q, then the final evaluation's forces
+    for iteration in range(_LATERAL_ITERATIONS + 1):
+        dq = q_new - q_prev
+        y_rail = y_base + c_dyn * dq + series_y * q_new
+        yd_rail = yd_base + a1 * c_dyn * dq
+        y_rel = qw[:, 0] - y_rail.mean(axis=1)
+        ydot_c_rel = cpd[:, :, 1] - yd_rail
+        forces = wheelset_forces(
+            law, creep_ref, delta, y_rel, ydot_c_rel, yaw_rel, qwd[:, 4], qwd[:, 3], v
+        )
+        if iteration == _LATERAL_ITERATIONS:
+            break
+        # dQ/dẏ_rail = −f22 / v (unsaturated creep); saturation only slows convergence
+        f22 = creep_ref[1] * (forces.normal_N / creep_ref[3]) ** (2.0 / 3.0)
+        jac = 1.0 + f22 / v * a1 * c_dyn
+        q_new = q_new - (q_new - forces.lateral_on_rail_N) / jac
+    return forces
+
+
+def _wheel_kinematics(veh: ZhaiState, transfer: NDArray, n_cars: int):
+    """Wheelset DOFs (n_ws, 5) and rates, contact-point positions and velocities (n_ws, 2, 3)."""
+    n_ws = 4 * n_cars
+    qw = veh.x.reshape(n_cars, 7, 5)[:, 3:, :].reshape(n_ws, 5)
+    qwd = veh.v.reshape(n_cars, 7, 5)[:, 3:, :].reshape(n_ws, 5)
+    cp = np.einsum("sxd,nd->nsx", transfer, qw)
+    cpd = np.einsum("sxd,nd->nsx", transfer, qwd)
+    return qw, qwd, cp, cpd
+
+
+def _lateral_rail(lateral, c, comp, q_prev, one_minus, alpha):
+    """Lateral rail at the contacts before ΔQ: support motion (ys*, ẏs*), dynamic compliance
+    (FE diagonal + support) and the blend's series term; rigid supports (None): FE only."""
+    if lateral is None:
+        return 0.0, 0.0, comp[:, [2, 3], [2, 3]], np.zeros(q_prev.shape)
+    ys_star, vs_star, c_sup, series_y = lateral.predict(c, q_prev, one_minus, alpha)
+    return ys_star, vs_star, comp[:, [2, 3], [2, 3]] + c_sup, series_y
+
+
+def _vehicle_rates(train: Train, system, veh: ZhaiState, s_int: NDArray, forces):
+    """Vehicle accelerations and Maxwell rates under the contact forces (on the wheels:
+    −longitudinal, −Q, +P of the forces on the rail)."""
+    n_ws = forces.normal_N.shape[0]
+    wheel_force = np.zeros((n_ws, 2, 3))
+    wheel_force[:, :, 0] = -forces.longitudinal_on_rail_N
+    wheel_force[:, :, 1] = -forces.lateral_on_rail_N
+    wheel_force[:, :, 2] = forces.normal_N
+    gen = generalized_wheelset_forces(train, wheel_force.reshape(train.n_cars, 4, 2, 3))
+    return vehicle_rates(system, veh.x, veh.v, s_int, gen)
+
+
+@dataclass
+class _Recorder:
+    """Histories at every step (row 0: the initial state)."""
+
+    rec: dict
+    observe: object
+    train: Train
+
+    @classmethod
+    def create(cls, n_steps: int, observe, train: Train, p0: NDArray) -> _Recorder:
+        n_rec = n_steps + 1  # every step: the result is filtered and decimated later
+        n_obs, n_cars = observe.shape[0], train.n_cars
+        n_ws = 4 * n_cars
+        rec = {
+            "t": np.zeros(n_rec),
+            "u": np.zeros((n_rec, n_obs)),
+            "a": np.zeros((n_rec, n_obs)),
+            "v": np.zeros((n_rec, n_obs)),
+            "p": np.zeros((n_rec, n_ws, 2)),
+            "q": np.zeros((n_rec, n_ws, 2)),
+            "cv": np.zeros((n_rec, n_cars, 2)),
+            "cl": np.zeros((n_rec, n_cars, 2)),
+        }
+        rec["p"][0] = p0
+        return cls(rec, observe, train)
+
+    def store(self, i: int, t: float, state: NewmarkState, p, q, qdd) -> None:
+        """Row i: observed structure, wheel forces, carbody accelerations over both bogies."""
+        rec, obs, dofs = self.rec, self.observe, self.train.dofs
+        l_c = self.train.vehicle.geometry.bogie_half_distance_m
+        rec["t"][i] = t
+        rec["u"][i] = obs @ state.u
+        rec["v"][i] = obs @ state.v
+        rec["a"][i] = obs @ state.a
+        rec["p"][i] = p
+        rec["q"][i] = q
+        zc = qdd[np.asarray(dofs.carbody_z)]
+        pitch = qdd[np.asarray(dofs.carbody_pitch)]
+        yc = qdd[np.asarray(dofs.carbody_y)]
+        yaw = qdd[np.asarray(dofs.carbody_yaw)]
+        rec["cv"][i] = np.column_stack([zc - l_c * pitch, zc + l_c * pitch])
+        rec["cl"][i] = np.column_stack([yc + l_c * yaw, yc - l_c * yaw])
+
+    def history(self) -> FullHistory:
+        r = self.rec
+        return FullHistory(r["t"], r["u"], r["v"], r["a"], r["p"], r["q"], r["cv"], r["cl"])
+
+
 def simulate_full(
     integrator: StructuralNewmark,
     geometry: TrackGeometry,
@@ -113,13 +311,12 @@ def simulate_full(
     """Integrate the coupled system (module docstring)."""
     train = setup.train
     system = build_vehicle_system(train)
-    dofs = train.dofs
     n_cars = train.n_cars
     n_ws = n_cars * 4
     v = train.speed_m_per_s
     dt = integrator.dt
     n = integrator.n_dofs
-    a0, a1, a2, a3, a4, a5 = integrator.c
+    _, a1, _, _, a4, a5 = integrator.c
     law = setup.law
     offsets = np.asarray(train.axle_offsets_m, dtype=float).reshape(n_ws)
     p0 = np.asarray(train.static_wheel_loads_N, dtype=float).reshape(n_ws, 2)
@@ -128,48 +325,19 @@ def simulate_full(
     creep_ref = reference_constants(law, float(p0.mean()))
     transfer = contact_point_transfer(train)  # (2 sides, 3 xyz, 5 dofs)
 
-    # ---- initial state: static equilibrium on the reduced track (all wheels off the FE)
-    kv = setup.vertical_support.stiffness_N_per_m if setup.vertical_support else math.inf
-    z_static = -p0 / kv if math.isfinite(kv) else np.zeros_like(p0)
-    q = np.zeros(system.n_dof)
-    shift = float(z_static.mean())
-    for name in ("carbody_z", "bogie_z", "wheelset_z"):
-        q[np.asarray(getattr(dofs, name)).ravel()] = shift
-    veh = ZhaiState(q, np.zeros_like(q), np.zeros_like(q))
+    veh, z_static = _static_start(train, system, setup, p0)
     s_int = np.zeros((n_cars, system.n_internal_per_car))
     sdot_prev = np.zeros_like(s_int)
     sup_z = ZhaiState(z_static.copy(), np.zeros((n_ws, 2)), np.zeros((n_ws, 2)))
-    # lateral rail supports: implicit (Newmark, like the structure), because the creep force
-    # couples them to the wheel like a stiff damper (f22 / v ≈ 8e4 N s/m on ~70 kg)
-    ys, vs, acc_s = (np.zeros((n_ws, 2)) for _ in range(3))
     state = NewmarkState(np.zeros(n), np.zeros(n), np.zeros(n))
     p_prev = p0.copy()
     q_prev = np.zeros((n_ws, 2))
-
-    obs = setup.observe
-    n_obs = obs.shape[0]
-    n_rec = setup.n_steps + 1  # every step: the result is filtered and decimated later
-    rec = {
-        "t": np.zeros(n_rec),
-        "u": np.zeros((n_rec, n_obs)),
-        "a": np.zeros((n_rec, n_obs)),
-        "v": np.zeros((n_rec, n_obs)),
-        "p": np.zeros((n_rec, n_ws, 2)),
-        "q": np.zeros((n_rec, n_ws, 2)),
-        "cv": np.zeros((n_rec, n_cars, 2)),
-        "cl": np.zeros((n_rec, n_cars, 2)),
-    }
-    rec["p"][0] = p0
-    l_c = train.vehicle.geometry.bogie_half_distance_m
+    recorder = _Recorder.create(setup.n_steps, setup.observe, train, p0)
     x_start = setup.leading_axle_start_m + offsets
-
-    def support_terms(sup: RailSupport | None) -> tuple[float, float, float]:
-        if sup is None:
-            return math.inf, 1.0, 0.0
-        return sup.stiffness_N_per_m, sup.mass_kg, sup.damping_N_s_per_m
-
-    kz, mz, cz = support_terms(setup.vertical_support)
-    ky, my, cy = support_terms(setup.lateral_support)
+    kz, mz, cz = _support_terms(setup.vertical_support)
+    lateral = _LateralSupports(
+        *_support_terms(setup.lateral_support), *(np.zeros((n_ws, 2)) for _ in range(3))
+    )
     rigid = not math.isfinite(kz)
 
     for step in range(1, setup.n_steps + 1):
@@ -192,78 +360,42 @@ def simulate_full(
         vel0 = a1 * (u0 - state.u) - a4 * state.v - a5 * state.a
         _, yd0 = rows.gather(vel0)
         comp = geometry.compliance(rows)  # (n_ws, 4, 4), α² included
-        a_vv = comp[:, :2, :2]
-        a_lv = comp[:, 2:, :2]
         # irregularity and wheel kinematics
         z_irr, y_irr, _, dy_irr = _irregularity_at(setup, x, x - x_start)
-        qw = veh.x.reshape(n_cars, 7, 5)[:, 3:, :].reshape(n_ws, 5)
-        qwd = veh.v.reshape(n_cars, 7, 5)[:, 3:, :].reshape(n_ws, 5)
-        cp = np.einsum("sxd,nd->nsx", transfer, qw)  # (n_ws, 2, 3)
-        cpd = np.einsum("sxd,nd->nsx", transfer, qwd)
+        qw, qwd, cp, cpd = _wheel_kinematics(veh, transfer, n_cars)
         one_minus = 1.0 - alpha[:, None]
         series = (
             np.zeros((n_ws, 2))
             if rigid
             else np.repeat(2.0 * alpha[:, None] * one_minus / kz, 2, axis=1)
         )
-        series_l, series_r = series[:, 0], series[:, 1]
         rail_z_fixed = (0.0 if rigid else one_minus * sup_z.x) + w0 + z_irr
-        # 3. vertical Newton (per wheelset, 2 × 2, inverted in closed form)
-        p = p_prev.copy()
-        a11, a12, a21, a22 = a_vv[:, 0, 0], a_vv[:, 0, 1], a_vv[:, 1, 0], a_vv[:, 1, 1]
-        for _ in range(_NEWTON_ITERATIONS):
-            dp = p - p_prev
-            w_rail = rail_z_fixed - np.einsum("nab,nb->na", a_vv, dp) - series * p
-            delta = delta0 + w_rail - cp[:, :, 2]
-            pos = np.maximum(delta, 0.0)
-            h = (pos / g_hertz) ** 1.5
-            dh = 1.5 * np.sqrt(pos) / g_hertz**1.5
-            # J = I + diag(dh) (A + diag(series)); solve J Δ = p − h
-            j11 = 1.0 + dh[:, 0] * (a11 + series_l)
-            j12 = dh[:, 0] * a12
-            j21 = dh[:, 1] * a21
-            j22 = 1.0 + dh[:, 1] * (a22 + series_r)
-            r1, r2 = p[:, 0] - h[:, 0], p[:, 1] - h[:, 1]
-            det = j11 * j22 - j12 * j21
-            p = np.maximum(
-                p - np.column_stack([(j22 * r1 - j12 * r2) / det, (j11 * r2 - j21 * r1) / det]), 0.0
-            )
-        dp = p - p_prev
-        w_rail = rail_z_fixed - np.einsum("nab,nb->na", a_vv, dp) - series * p
-        delta = delta0 + w_rail - cp[:, :, 2]
-        # 4. lateral forces: Newton on Q with the rail's lateral compliance at the contact
-        #    (FE Green's functions and the implicit rail supports)
-        if rigid:
-            ys_star = vs_star = 0.0
-            c_dyn = comp[:, [2, 3], [2, 3]]
-            series_y = np.zeros((n_ws, 2))
-        else:
-            k_eff_y = ky + a1 * cy + a0 * my
-            hist_y = my * (a0 * ys + a2 * vs + a3 * acc_s) + cy * (a1 * ys + a4 * vs + a5 * acc_s)
-            ys_star = (one_minus * q_prev + hist_y) / k_eff_y
-            vs_star = a1 * (ys_star - ys) - a4 * vs - a5 * acc_s
-            c_dyn = comp[:, [2, 3], [2, 3]] + one_minus**2 / k_eff_y
-            series_y = 2.0 * alpha[:, None] * one_minus / ky
-        y_base = one_minus * ys_star + y0 + y_irr - np.einsum("nab,nb->na", a_lv, dp)
+        # 3. vertical contact forces
+        dp, delta = _vertical_contact(
+            p_prev, comp[:, :2, :2], series, rail_z_fixed, delta0, cp[:, :, 2], g_hertz
+        )
+        # 4. lateral forces, explicit in the rail's lateral motion
+        ys_star, vs_star, c_dyn, series_y = _lateral_rail(
+            None if rigid else lateral, integrator.c, comp, q_prev, one_minus, alpha
+        )
+        y_base = one_minus * ys_star + y0 + y_irr - np.einsum("nab,nb->na", comp[:, 2:, :2], dp)
         yd_base = one_minus * vs_star + yd0 + v * dy_irr
         yaw_rel = qw[:, 4] - dy_irr.mean(axis=1)
-        q_new = q_prev.copy()
-        # _LATERAL_ITERATIONS quasi-Newton updates of Q, then the final evaluation's forces
-        for iteration in range(_LATERAL_ITERATIONS + 1):
-            dq = q_new - q_prev
-            y_rail = y_base + c_dyn * dq + series_y * q_new
-            yd_rail = yd_base + a1 * c_dyn * dq
-            y_rel = qw[:, 0] - y_rail.mean(axis=1)
-            ydot_c_rel = cpd[:, :, 1] - yd_rail
-            forces = wheelset_forces(
-                law, creep_ref, delta, y_rel, ydot_c_rel, yaw_rel, qwd[:, 4], qwd[:, 3], v
-            )
-            if iteration == _LATERAL_ITERATIONS:
-                break
-            # dQ/dẏ_rail = −f22 / v (unsaturated creep); saturation only slows convergence
-            f22 = creep_ref[1] * (forces.normal_N / creep_ref[3]) ** (2.0 / 3.0)
-            jac = 1.0 + f22 / v * a1 * c_dyn
-            q_new = q_new - (q_new - forces.lateral_on_rail_N) / jac
+        forces = _lateral_contact(
+            law,
+            creep_ref,
+            delta,
+            (y_base, yd_base),
+            c_dyn,
+            series_y,
+            q_prev,
+            qw,
+            qwd,
+            cpd,
+            yaw_rel,
+            a1,
+            v,
+        )
         q_new = forces.lateral_on_rail_N
         p = forces.normal_N
         dq = q_new - q_prev
@@ -273,40 +405,18 @@ def simulate_full(
         state = integrator.finish(state, u_new)
         if not rigid:
             sup_z.a = (-kz * sup_z.x - cz * sup_z.v - one_minus * p) / mz
-            ys_new = ys_star + one_minus * dq / k_eff_y
-            acc_new = a0 * (ys_new - ys) - a2 * vs - a3 * acc_s
-            vs = vs + 0.5 * dt * (acc_s + acc_new)
-            ys, acc_s = ys_new, acc_new
-        wheel_force = np.zeros((n_ws, 2, 3))
-        wheel_force[:, :, 0] = -forces.longitudinal_on_rail_N
-        wheel_force[:, :, 1] = -q_new
-        wheel_force[:, :, 2] = p
-        gen = generalized_wheelset_forces(train, wheel_force.reshape(n_cars, 4, 2, 3))
-        qdd, sdot = vehicle_rates(system, veh.x, veh.v, s_int, gen)
+            lateral.update(integrator.c, dt, ys_star, one_minus, dq)
+        qdd, sdot = _vehicle_rates(train, system, veh, s_int, forces)
         veh.a = qdd
         sdot_prev = sdot
         p_prev, q_prev = p, q_new
         if not (np.isfinite(p).all() and np.isfinite(qdd).all()):
             raise NumericalError("non-finite response (check the time step)", time_s=t, step=step)
-        i = step
-        rec["t"][i] = t
-        rec["u"][i] = obs @ state.u
-        rec["v"][i] = obs @ state.v
-        rec["a"][i] = obs @ state.a
-        rec["p"][i] = p
-        rec["q"][i] = q_new
-        zc = qdd[np.asarray(dofs.carbody_z)]
-        pitch = qdd[np.asarray(dofs.carbody_pitch)]
-        yc = qdd[np.asarray(dofs.carbody_y)]
-        yaw = qdd[np.asarray(dofs.carbody_yaw)]
-        rec["cv"][i] = np.column_stack([zc - l_c * pitch, zc + l_c * pitch])
-        rec["cl"][i] = np.column_stack([yc + l_c * yaw, yc - l_c * yaw])
+        recorder.store(step, t, state, p, q_new, qdd)
         if progress is not None:
             progress(step)
     if not np.isfinite(state.u).all():
         raise NumericalError(
             "non-finite structural state", time_s=setup.n_steps * dt, step=setup.n_steps
         )
-    return FullHistory(
-        rec["t"], rec["u"], rec["v"], rec["a"], rec["p"], rec["q"], rec["cv"], rec["cl"]
-    )
+    return recorder.history()

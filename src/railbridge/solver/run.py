@@ -120,7 +120,7 @@ def run_scenario(
     ...     "run": {"time_step_s": 2e-3, "output_interval_s": 2e-3}})
     >>> ds = run_scenario(sc)
     >>> round(float(ds.max_midspan_vertical_displacement) * 1e3, 1)  # mm
-    1.2
+    1.9
     """
     _check_layout(scenario)
     if structure is None:

@@ -177,5 +177,6 @@ def assemble_full_model(
         rail_axis_z_m=track_part.rail_axis_z_m,
         wheel_range_m=track_part.wheel_range_m,
         rail_support=track_part.rail_support,
+        # only the ballasted builder has support bodies that tests and outputs address
         ballasted=getattr(track_part, "nodes", None),
     )

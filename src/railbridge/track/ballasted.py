@@ -200,49 +200,27 @@ def _shear_pairs(layout: BallastedLayout) -> NDArray:
 
 
 def ballasted_springs(layout: BallastedLayout, b: BallastConfig) -> tuple[SpringGroup, ...]:
-    """All spring–damper groups of the ballasted track (module docstring)."""
+    """All spring–damper groups of the ballasted track (module docstring), in this order:
+    pads (x, y, z, roll), ballast, ballast shear, foundation, sleeper resistance (y, x)."""
     n = layout.n_sleepers
     seats = np.arange(2 * n)
     sleeper_of_seat = seats % n
     on_girder = layout.seat_span >= 0
+    pairs = _shear_pairs(layout)
 
-    def full(value: float, size: int) -> NDArray:
+    def full(value: float, size: int = 2 * n) -> NDArray:
         return np.full(size, float(value))
 
-    groups = [
-        SpringGroup(
-            name,
-            "rail",
-            seats,
-            comp,
-            "seat",
-            seats,
-            comp,
-            full(k, 2 * n),
-            full(c, 2 * n),
-        )
-        for name, comp, k, c in (
-            (
-                "pad_longitudinal",
-                Dof.UX,
-                b.pad_longitudinal_stiffness_N_per_m,
-                b.pad_longitudinal_damping_N_s_per_m,
-            ),
-            (
-                "pad_lateral",
-                Dof.UY,
-                b.pad_lateral_stiffness_N_per_m,
-                b.pad_lateral_damping_N_s_per_m,
-            ),
-            (
-                "pad_vertical",
-                Dof.UZ,
-                b.pad_vertical_stiffness_N_per_m,
-                b.pad_vertical_damping_N_s_per_m,
-            ),
-        )
+    pad = [
+        (Dof.UX, b.pad_longitudinal_stiffness_N_per_m, b.pad_longitudinal_damping_N_s_per_m),
+        (Dof.UY, b.pad_lateral_stiffness_N_per_m, b.pad_lateral_damping_N_s_per_m),
+        (Dof.UZ, b.pad_vertical_stiffness_N_per_m, b.pad_vertical_damping_N_s_per_m),
     ]
-    groups.append(
+    groups = [
+        SpringGroup(f"pad_{name}", "rail", seats, comp, "seat", seats, comp, full(k), full(c))
+        for name, (comp, k, c) in zip(("longitudinal", "lateral", "vertical"), pad, strict=True)
+    ]
+    groups += [
         SpringGroup(
             "pad_roll",
             "rail",
@@ -251,11 +229,9 @@ def ballasted_springs(layout: BallastedLayout, b: BallastConfig) -> tuple[Spring
             "sleeper",
             sleeper_of_seat,
             Dof.RX,
-            full(b.pad_roll_stiffness_N_m_per_rad, 2 * n),
+            full(b.pad_roll_stiffness_N_m_per_rad),
             np.zeros(2 * n),
-        )
-    )
-    groups.append(
+        ),
         SpringGroup(
             "ballast",
             "seat",
@@ -264,12 +240,9 @@ def ballasted_springs(layout: BallastedLayout, b: BallastConfig) -> tuple[Spring
             "ballast",
             seats,
             Dof.UZ,
-            full(b.ballast_vertical_stiffness_N_per_m, 2 * n),
-            full(b.ballast_vertical_damping_N_s_per_m, 2 * n),
-        )
-    )
-    pairs = _shear_pairs(layout)
-    groups.append(
+            full(b.ballast_vertical_stiffness_N_per_m),
+            full(b.ballast_vertical_damping_N_s_per_m),
+        ),
         SpringGroup(
             "ballast_shear",
             "ballast",
@@ -280,10 +253,8 @@ def ballasted_springs(layout: BallastedLayout, b: BallastConfig) -> tuple[Spring
             Dof.UZ,
             full(b.ballast_shear_stiffness_N_per_m, pairs.shape[0]),
             full(b.ballast_shear_damping_N_s_per_m, pairs.shape[0]),
-        )
-    )
-    # subgrade on the ground, deck interface on a girder (module docstring)
-    groups.append(
+        ),
+        # subgrade on the ground, deck interface on a girder (module docstring)
         SpringGroup(
             "foundation",
             "ballast",
@@ -294,37 +265,38 @@ def ballasted_springs(layout: BallastedLayout, b: BallastConfig) -> tuple[Spring
             Dof.UZ,
             np.where(on_girder, b.deck_stiffness_N_per_m, b.subgrade_stiffness_N_per_m),
             np.where(on_girder, b.deck_damping_N_s_per_m, b.subgrade_damping_N_s_per_m),
-        )
-    )
+        ),
+    ]
     # sleeper–ballast resistance, split between the two foundation points of the sleeper so
     # that on a girder it reaches the deck at the track (the pair acts at the track centre)
-    for name, comp, k, c in (
+    resistance = [
         (
-            "sleeper_lateral",
+            "lateral",
             Dof.UY,
             b.sleeper_lateral_stiffness_N_per_m,
             b.sleeper_lateral_damping_N_s_per_m,
         ),
         (
-            "sleeper_longitudinal",
+            "longitudinal",
             Dof.UX,
             b.sleeper_longitudinal_stiffness_N_per_m,
             b.sleeper_longitudinal_damping_N_s_per_m,
         ),
-    ):
-        groups.append(
-            SpringGroup(
-                name,
-                "sleeper",
-                sleeper_of_seat,
-                comp,
-                "base",
-                seats,
-                comp,
-                full(0.5 * k, 2 * n),
-                full(0.5 * c, 2 * n),
-            )
+    ]
+    groups += [
+        SpringGroup(
+            f"sleeper_{name}",
+            "sleeper",
+            sleeper_of_seat,
+            comp,
+            "base",
+            seats,
+            comp,
+            full(0.5 * k),
+            full(0.5 * c),
         )
+        for name, comp, k, c in resistance
+    ]
     return tuple(groups)
 
 

@@ -32,6 +32,7 @@ from railbridge.track.builder import (
     add_rail_elements,
     add_rail_nodes,
     fe_extent,
+    index_at,
 )
 from railbridge.track.rail import rail_by_name, rail_node_positions
 
@@ -47,11 +48,6 @@ class BallastedNodes:
     seat: NDArray  # (2n,) rail seats (rigid-link slaves of the sleepers)
     ballast: NDArray  # (2n,) ballast blocks
     base: NDArray  # (2n,) foundation points: fixed ground, or deck points on a girder
-
-
-def _on(x_m: NDArray, positions_m: NDArray) -> NDArray:
-    """Index in ``x_m`` (sorted) of each of ``positions_m``, matched to 1e-9 m."""
-    return np.searchsorted(np.round(x_m, 9), np.round(positions_m, 9))
 
 
 class BallastedTrack:
@@ -135,7 +131,7 @@ class BallastedTrack:
         parts.mass.append((np.tile(b.ballast_block_mass_kg * np.eye(3), (2 * n, 1, 1)), bdofs))
         parts.fix(bdofs[:, :2])
         self._add_foundation(parts, girders)
-        at = _on(self.rail_x_m, self.layout.sleeper_x_m)
+        at = index_at(self.rail_x_m, self.layout.sleeper_x_m)
         sets = {
             "rail": np.concatenate([r[at] for r in self.rail_nodes]),
             "sleeper": nodes.sleeper,
@@ -157,7 +153,7 @@ class BallastedTrack:
         for k, (gids, gx) in enumerate(zip(girders.node_ids, girders.x_m, strict=True)):
             pts = base[span == k]
             px = dm.coordinates(pts)[:, 0]
-            at = _on(gx, px)
+            at = index_at(gx, px)
             if pts.size and not np.allclose(gx[np.minimum(at, gx.size - 1)], px, atol=1e-9):
                 raise RuntimeError("ballasted track: a deck point has no girder station at its x")
             parts.tie(gids[at], pts)

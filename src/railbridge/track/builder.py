@@ -36,6 +36,7 @@ __all__ = [
     "add_rail_elements",
     "add_rail_nodes",
     "fe_extent",
+    "index_at",
 ]
 
 #: Lateral position of the rail axes from the track centre: the nominal contact points of
@@ -134,6 +135,12 @@ class TrackBuilder(Protocol):
     def add_elements(self, parts: ModelParts, girders: Girders) -> None:
         """Phase 2: add the track's elements, supports and ties to the girders."""
         ...
+
+
+def index_at(x_m: NDArray, positions_m: NDArray) -> NDArray:
+    """Index in the sorted stations ``x_m`` of each of ``positions_m``, matched to 1e-9 m
+    (positions that coincide up to round-off find the same node)."""
+    return np.searchsorted(np.round(x_m, 9), np.round(positions_m, 9))
 
 
 def add_rail_nodes(

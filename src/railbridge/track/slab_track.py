@@ -26,6 +26,7 @@ from railbridge.track.builder import (
     add_rail_elements,
     add_rail_nodes,
     fe_extent,
+    index_at,
 )
 from railbridge.track.rail import rail_by_name, rail_node_positions
 from railbridge.track.slab import slab_mesh, slab_units
@@ -33,11 +34,6 @@ from railbridge.track.slab import slab_mesh, slab_units
 __all__ = ["MORTAR_REFERENCE_FREQUENCY_HZ", "SlabTrack"]
 
 MORTAR_REFERENCE_FREQUENCY_HZ = 50.0
-
-
-def _on(x_m: NDArray, positions_m: NDArray) -> NDArray:
-    """Index in ``x_m`` (sorted) of each of ``positions_m``, matched to 1e-9 m."""
-    return np.searchsorted(np.round(x_m, 9), np.round(positions_m, 9))
 
 
 class SlabTrack:
@@ -106,7 +102,7 @@ class SlabTrack:
         ):
             self._add_solids(parts, sm, ids)
             bottom = ids[sm.bottom_nodes]
-            parts.tie(gids[_on(gx, parts.dm.coordinates(bottom)[:, 0])], bottom)
+            parts.tie(gids[index_at(gx, parts.dm.coordinates(bottom)[:, 0])], bottom)
         self._add_fasteners(parts)
 
     def _add_solids(self, parts: ModelParts, sm, ids: NDArray) -> None:
@@ -133,8 +129,8 @@ class SlabTrack:
                     for sm, sids in zip(self.slabs, self.slab_ids, strict=True)
                 ]
             )
-            r_on = ids[_on(self.rail_x_m, fx)]
-            r_off = ids[_on(self.rail_x_m, self.fastener_x_ground)]
+            r_on = ids[index_at(self.rail_x_m, fx)]
+            r_off = ids[index_at(self.rail_x_m, self.fastener_x_ground)]
             for comp, kk, cc in (
                 (
                     Dof.UX,

@@ -232,6 +232,14 @@ def vehicle_by_name(name: str) -> Vehicle:
     ------
     ValueError
         For an unknown name; the message lists the allowed names.
+
+    Examples
+    --------
+    >>> VEHICLE_NAMES
+    ('seed_crh380b', 'seed_crh380b_bilinear_lateral', 'manchester_benchmark_1')
+    >>> car = vehicle_by_name("seed_crh380b")
+    >>> car.carbody.mass_kg  # seed Table 2
+    38884.0
     """
     try:
         factory = _LIBRARY[name]
