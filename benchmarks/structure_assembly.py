@@ -42,7 +42,7 @@ def main() -> None:
     peak_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     full = structure.full
     print(f"DOFs: {full.dofmap.n_dofs} full, {structure.n_dofs} reduced")
-    print(f"nnz K: {structure.stiffness.nnz}, K_eff bandwidth after RCM: {integ.bandwidth}")
+    print(f"nnz K: {structure.stiffness.nnz}, K_eff factorisation: {integ.factor.name}")
     print(f"build (assembly + reduction + Rayleigh modes): {t_build:.3f} s")
     print(f"factorisation of K_eff (RCM + banded Cholesky): {t_factor:.3f} s")
     print(f"one solve: {t_solve * 1e3:.3f} ms")

@@ -6,12 +6,8 @@ unconditionally stable and adds no numerical damping; its effective stiffness
 
 .. math:: K_\text{eff} = K + \frac{\gamma}{\beta\Delta t} C + \frac{1}{\beta\Delta t^2} M
 
-is constant, so it is factored once and every step costs one pair of triangular solves plus
-two sparse mat-vecs. K_eff is symmetric positive definite: it is reordered by reverse
-Cuthill–McKee and factored by banded Cholesky (LAPACK ``dpbtrf``/``dpbtrs``) when its
-bandwidth is small (a track–bridge model is long and slender: ~120 for the default, 12k
-DOF), which solves about 1.6× faster than SuperLU here; wide systems use SuperLU with a
-symmetric ordering.
+is constant, so it is factored once (:mod:`railbridge.solver.factor`: sparse Cholesky by
+CHOLMOD) and every step costs one pair of triangular solves plus two sparse mat-vecs.
 """
 
 from __future__ import annotations
@@ -19,16 +15,15 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from numpy.typing import ArrayLike, NDArray
-from scipy.linalg.lapack import dpbtrs
-from scipy.sparse.csgraph import reverse_cuthill_mckee
+
+from railbridge.solver.factor import factor_spd
+from railbridge.solver.kernels import flushed_copy, newmark_finish, newmark_history
 
 __all__ = ["NewmarkState", "StructuralNewmark", "observation_rows"]
 
-_MAX_BANDWIDTH = 400  # above this a banded factor costs more than SuperLU's sparse one
 _FLUSH = 1e-150
 
 
@@ -50,6 +45,9 @@ class StructuralNewmark:
         Sparse (n × n) matrices.
     time_step_s
         Constant step Δt.
+    method
+        Factorisation of K_eff (:func:`railbridge.solver.factor.factor_spd`): ``"auto"``
+        (CHOLMOD), ``"cholmod"``, ``"banded"`` or ``"superlu"``.
     """
 
     def __init__(
@@ -61,6 +59,7 @@ class StructuralNewmark:
         *,
         beta: float = 0.25,
         gamma: float = 0.5,
+        method: str = "auto",
     ) -> None:
         if time_step_s <= 0.0:
             raise ValueError(f"time_step_s = {time_step_s}; allowed: > 0")
@@ -81,57 +80,48 @@ class StructuralNewmark:
         a0, a1 = self.c[0], self.c[1]
         k_eff = (self.stiffness + a1 * self.damping + a0 * self.mass).tocsc()
         self.n_dofs = k_eff.shape[0]
-        perm = reverse_cuthill_mckee(sp.csr_matrix(k_eff), symmetric_mode=True)
-        kp = sp.coo_matrix(sp.csr_matrix(k_eff)[perm][:, perm])
-        bandwidth = int(np.max(kp.row - kp.col)) if kp.nnz else 0
-        self.bandwidth = bandwidth
-        self._lu = None
-        if bandwidth <= _MAX_BANDWIDTH:
-            lower = kp.row >= kp.col
-            ab = np.zeros((bandwidth + 1, self.n_dofs))
-            ab[(kp.row - kp.col)[lower], kp.col[lower]] = kp.data[lower]
-            self._chol = sla.cholesky_banded(ab, lower=True)
-            self._perm = perm
-            self._inverse_perm = np.argsort(perm)
-        else:
-            # a symmetric fill-reducing order without pivoting: about a third of SuperLU's
-            # default fill on SPD track models (benchmarks/fem_assembly.py)
-            self._lu = spla.splu(
-                k_eff,
-                permc_spec="MMD_AT_PLUS_A",
-                diag_pivot_thresh=0.0,
-                options={"SymmetricMode": True},
-            )
+        self.factor = factor_spd(k_eff, method)
 
     def solve(self, rhs: NDArray) -> NDArray:
-        """K_eff⁻¹ rhs (one or several right-hand sides as columns)."""
-        b = np.array(rhs, dtype=float)
+        """K_eff⁻¹ rhs (one right-hand side, or several as columns)."""
         # Waves decaying far from the train leave subnormal numbers (< 1e-308) in the state;
         # a triangular solve over them runs ~8× slower. Values below 1e-150 (of metres and
         # newtons) carry no physics: flush them to zero.
-        b[np.abs(b) < _FLUSH] = 0.0
-        if self._lu is not None:
-            return self._lu.solve(b)
-        x, info = dpbtrs(self._chol, b[self._perm], lower=1)
-        if info != 0:
-            raise RuntimeError(f"banded Cholesky solve failed (info = {info})")
-        return x[self._inverse_perm]
+        b = np.asarray(rhs, dtype=float)
+        if b.ndim == 1:
+            b = flushed_copy(b, _FLUSH)
+        else:
+            b = np.array(b)
+            b[np.abs(b) < _FLUSH] = 0.0
+        return self.factor.solve(b)
+
+    def solve_many(self, rhs: NDArray) -> NDArray:
+        """K_eff⁻¹ B for many right-hand sides (n × m) at once (the Green's functions)."""
+        return self.solve(rhs)
 
     def history_load(self, state: NewmarkState) -> NDArray:
-        """The part of the step's right-hand side carried by the current state."""
-        a0, a1, a2, a3, a4, a5 = self.c
-        return self.mass @ (a0 * state.u + a2 * state.v + a3 * state.a) + self.damping @ (
-            a1 * state.u + a4 * state.v + a5 * state.a
+        """The part of the step's right-hand side carried by the current state,
+        M (a0 u + a2 v + a3 a) + C (a1 u + a4 v + a5 a)."""
+        m, c = self.mass, self.damping
+        return newmark_history(
+            m.indptr,
+            m.indices,
+            m.data,
+            c.indptr,
+            c.indices,
+            c.data,
+            state.u,
+            state.v,
+            state.a,
+            self.c,
         )
 
     def finish(self, state: NewmarkState, u_new: NDArray) -> NewmarkState:
-        """Velocity and acceleration that go with the new displacement."""
-        a0, _, a2, a3, _, _ = self.c
-        a_new = a0 * (u_new - state.u) - a2 * state.v - a3 * state.a
-        v_new = state.v + self.dt * ((1.0 - self.gamma) * state.a + self.gamma * a_new)
-        for x in (u_new, v_new, a_new):  # see solve(): keep subnormals out of the state
-            x[np.abs(x) < _FLUSH] = 0.0
-        return NewmarkState(u_new, v_new, a_new)
+        """Velocity and acceleration that go with the new displacement (subnormals flushed
+        as in :meth:`solve`)."""
+        return NewmarkState(
+            *newmark_finish(state.u, state.v, state.a, u_new, self.c, self.dt, self.gamma, _FLUSH)
+        )
 
     def step(self, state: NewmarkState, load_next: NDArray) -> NewmarkState:
         """One step under the external load at the new time."""

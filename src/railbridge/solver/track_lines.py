@@ -32,6 +32,7 @@ import scipy.sparse as sp
 from numpy.typing import NDArray
 
 from railbridge.fem import Dof
+from railbridge.solver.kernels import accumulate_columns
 from railbridge.solver.moving_load import hermite_shape
 from railbridge.solver.structural import StructuralNewmark
 from railbridge.structure.model import Structure
@@ -41,7 +42,7 @@ from railbridge.track.rail import rail_by_name
 __all__ = ["ContactRows", "TrackGeometry", "track_geometry"]
 
 _GREEN_DROP = 1e-8
-_GREEN_CHUNK = 256
+_GREEN_CHUNK = 512
 _COMPONENTS = (Dof.UZ, Dof.RY, Dof.UY, Dof.RZ, Dof.RX)
 
 
@@ -152,41 +153,49 @@ class TrackGeometry:
             np.concatenate([li.dofs[li.dofs >= 0] for li in self.left + self.right])
         )
         n = self.n_dofs
-        data, rows, colptr = [], [], [0]
+        data, rows, counts = [], [], []
         for start in range(0, support.size, _GREEN_CHUNK):
             block = support[start : start + _GREEN_CHUNK]
             rhs = np.zeros((n, block.size))
             rhs[block, np.arange(block.size)] = 1.0
-            g = integrator.solve(rhs)
-            for j in range(block.size):
-                col = g[:, j]
-                keep = np.flatnonzero(np.abs(col) > _GREEN_DROP * np.abs(col).max())
-                rows.append(keep)
-                data.append(col[keep])
-                colptr.append(colptr[-1] + keep.size)
+            g = integrator.solve_many(rhs).T  # one Green's function per row
+            mag = np.abs(g)
+            keep = mag > _GREEN_DROP * mag.max(axis=1, keepdims=True)
+            col, row = np.nonzero(keep)  # by column, then by row: CSC order
+            rows.append(row)
+            data.append(g[col, row])
+            counts.append(keep.sum(axis=1))
         col_of = -np.ones(n, dtype=np.int64)
         col_of[support] = np.arange(support.size)
         self._col_of = col_of
+        colptr = np.concatenate([[0], np.cumsum(np.concatenate(counts))])
         self.green = sp.csc_array(
-            (np.concatenate(data), np.concatenate(rows), np.asarray(colptr)),
-            shape=(n, support.size),
+            (np.concatenate(data), np.concatenate(rows), colptr), shape=(n, support.size)
         )
-        # station blocks: G[i, j] for the 20 DOFs of every station element
-        n_st = sum(li.x.size - 1 for li in self.left)
-        blocks = np.zeros((n_st, 20, 20))
-        g = self.green
-        column = np.zeros(n)
-        for li_l, li_r in zip(self.left, self.right, strict=True):
-            for e in range(li_l.x.size - 1):
-                d = np.concatenate([li_l.dofs[e], li_l.dofs[e + 1], li_r.dofs[e], li_r.dofs[e + 1]])
-                ok = np.flatnonzero(d >= 0)
-                for j in ok:
-                    c = col_of[d[j]]
-                    lo, hi = g.indptr[c], g.indptr[c + 1]
-                    column[g.indices[lo:hi]] = g.data[lo:hi]
-                    blocks[li_l.station0 + e, ok, j] = column[d[ok]]
-                    column[g.indices[lo:hi]] = 0.0
-        self.blocks = 0.5 * (blocks + blocks.transpose(0, 2, 1))  # K_eff⁻¹ is symmetric
+        self.blocks = self._station_blocks()
+
+    def _station_blocks(self) -> NDArray:
+        """G[i, j] for the 20 DOFs of every station element (0 for removed DOFs), symmetrised
+        (K_eff⁻¹ is symmetric; the dropped tails make G so only to 1e-8)."""
+        g, n = self.green, self.n_dofs
+        d = np.concatenate(
+            [
+                np.concatenate(
+                    [li_l.dofs[:-1], li_l.dofs[1:], li_r.dofs[:-1], li_r.dofs[1:]], axis=1
+                )
+                for li_l, li_r in zip(self.left, self.right, strict=True)
+            ]
+        )  # (n_stations, 20), stations in line order as station0 numbers them
+        # a sorted key per stored entry (column-major, rows sorted): look every pair up at once
+        col_index = np.repeat(np.arange(g.shape[1]), np.diff(g.indptr))
+        keys = col_index * n + g.indices
+        ok = d >= 0
+        cols = np.where(ok, self._col_of[np.maximum(d, 0)], 0)
+        query = cols[:, None, :] * n + np.maximum(d, 0)[:, :, None]  # [station, i, j]
+        at = np.minimum(np.searchsorted(keys, query), keys.size - 1)
+        found = (keys[at] == query) & ok[:, :, None] & ok[:, None, :]
+        blocks = np.where(found, g.data[at], 0.0)
+        return 0.5 * (blocks + blocks.transpose(0, 2, 1))
 
     def compliance(self, rows: ContactRows) -> NDArray:
         """Local compliance (n, 4, 4) of [w_L, w_R, v_L, v_R] to [F_zL, F_zR, F_yL, F_yR]."""
@@ -200,22 +209,21 @@ class TrackGeometry:
         return out
 
     def response(self, rows: ContactRows, vertical_N: NDArray, lateral_N: NDArray) -> NDArray:
-        """K_eff⁻¹ f for the nodal load f of contact forces (n, 2): the exact state update."""
-        f = rows.scatter(vertical_N, lateral_N, self.n_dofs)
-        nz = np.flatnonzero(f)
-        if nz.size == 0:
-            return np.zeros(self.n_dofs)
-        cols = self._col_of[nz]
+        """K_eff⁻¹ f for the nodal load f of contact forces (n, 2): the exact state update.
+
+        Each loaded DOF's Green's column is added with its load, straight from the rows (no
+        dense load vector); a DOF loaded from two rows (both sides on one girder line) gets
+        its column twice, which equals one column with the summed load to round-off.
+        """
+        w = np.einsum("nsk,ns->nk", rows.vertical, vertical_N) + np.einsum(
+            "nsk,ns->nk", rows.lateral, lateral_N
+        )
+        keep = (rows.dofs >= 0) & (w != 0.0)
+        cols = self._col_of[rows.dofs[keep]]
         if np.any(cols < 0):
             raise ValueError("a contact force acts on a DOF without a Green's function")
         g = self.green
-        starts, ends = g.indptr[cols], g.indptr[cols + 1]
-        lengths = ends - starts
-        take = np.repeat(
-            starts - np.concatenate([[0], np.cumsum(lengths)[:-1]]), lengths
-        ) + np.arange(lengths.sum())
-        weights = g.data[take] * np.repeat(f[nz], lengths)
-        return np.bincount(g.indices[take], weights=weights, minlength=self.n_dofs)
+        return accumulate_columns(g.indptr, g.indices, g.data, cols, w[keep], self.n_dofs)
 
 
 def _line(
