@@ -29,13 +29,15 @@ force leans inward on the tread), vertical N; the rail receives the opposite.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 from numpy.typing import NDArray
 
-from railbridge.contact.creep import kalker_coefficients, saturate_she
-from railbridge.contact.hertz import contact_ellipse, hertz_force
+from railbridge.contact.creep import kalker_coefficients
+from railbridge.contact.hertz import contact_ellipse
 
 __all__ = ["WheelRailForces", "WheelRailLaw", "reference_constants", "wheelset_forces"]
 
@@ -109,33 +111,96 @@ def wheelset_forces(
     ydot_contact_rel_m_per_s
         (…, 2) lateral velocity of each contact point relative to its rail.
     """
-    n = hertz_force(compression_m, law.hertz_constant_m_per_N23)
-    f11r, f22r, f23r, n_ref = reference
-    scale = (np.maximum(n, 0.0) / n_ref) ** (2.0 / 3.0)
-    lam, r0, b = law.equivalent_conicity, law.wheel_radius_m, law.half_gauge_m
-    y = y_rel_m[..., None]
-    sign = np.array([1.0, -1.0])  # left, right
-    delta = law.contact_angle_rad + sign * law.contact_angle_gradient_per_m * y
-    v = speed_m_per_s
-    xi_x = (
-        -sign * (lam * y / r0)
-        - (sign * b * yaw_rate_rad_per_s[..., None] + r0 * spin_rate_rad_per_s[..., None]) / v
+    delta = np.asarray(compression_m, dtype=float)
+    shape = delta.shape  # (…, 2); every per-wheelset argument is shaped (…,)
+
+    def flat(x: NDArray, *tail: int) -> NDArray:
+        return np.ascontiguousarray(x, dtype=float).reshape(-1, *tail)
+
+    constants = np.array(
+        [
+            law.hertz_constant_m_per_N23,
+            *reference,
+            law.equivalent_conicity,
+            law.wheel_radius_m,
+            law.half_gauge_m,
+            law.contact_angle_rad,
+            law.contact_angle_gradient_per_m,
+            law.friction_coefficient,
+            law.flange_clearance_m,
+            law.flange_stiffness_N_per_m,
+            speed_m_per_s,
+        ]
     )
-    xi_y = ydot_contact_rel_m_per_s / v - yaw_rad[..., None]
-    spin = yaw_rate_rad_per_s[..., None] / v - sign * delta / r0
-    fx = -f11r * scale * xi_x
-    fy = -f22r * scale * xi_y - f23r * scale**1.5 * spin  # (ab)^{3/2} ∝ N
-    fx, fy = saturate_she(fx, fy, n, law.friction_coefficient)
-    # flange: the left wheel's flange meets the left rail when the wheelset moves left
-    over = np.maximum(sign * y - law.flange_clearance_m, 0.0)
-    flange = law.flange_stiffness_N_per_m * over  # magnitude, pushes the wheel back
-    fy_wheel = fy - sign * n * np.sin(delta) - sign * flange
+    out = _wheel_forces(
+        flat(delta, 2),
+        flat(y_rel_m),
+        flat(ydot_contact_rel_m_per_s, 2),
+        flat(yaw_rad),
+        flat(yaw_rate_rad_per_s),
+        flat(spin_rate_rad_per_s),
+        constants,
+    )
+    n, q, fx, flange = (o.reshape(shape) for o in out)
     return WheelRailForces(
-        normal_N=n,
-        lateral_on_rail_N=-fy_wheel,
-        longitudinal_on_rail_N=-fx,
-        flange_N=flange,
+        normal_N=n, lateral_on_rail_N=q, longitudinal_on_rail_N=fx, flange_N=flange
     )
+
+
+@numba.njit(cache=True, nogil=True)
+def _wheel_forces(delta, y, ydot, yaw, yaw_rate, spin_rate, constants):
+    """The module docstring's forces, wheel by wheel (compiled: the time loop calls this
+    three times per step). Returns P, Q on the rail, longitudinal on the rail, flange."""
+    (g, f11r, f22r, f23r, n_ref, lam, r0, b, angle, gradient, mu, clearance, k_flange, v) = (
+        constants[0],
+        constants[1],
+        constants[2],
+        constants[3],
+        constants[4],
+        constants[5],
+        constants[6],
+        constants[7],
+        constants[8],
+        constants[9],
+        constants[10],
+        constants[11],
+        constants[12],
+        constants[13],
+    )
+    m = delta.shape[0]
+    normal = np.zeros((m, 2))
+    lateral = np.zeros((m, 2))
+    longitudinal = np.zeros((m, 2))
+    flange = np.zeros((m, 2))
+    for i in range(m):
+        for s in range(2):
+            sign = 1.0 if s == 0 else -1.0  # left, right
+            d = delta[i, s]
+            n = (d / g) ** 1.5 if d > 0.0 else 0.0  # Hertz
+            scale = (n / n_ref) ** (2.0 / 3.0)  # Kalker's coefficients ∝ (ab) ∝ N^{2/3}
+            angle_s = angle + sign * gradient * y[i]
+            xi_x = -sign * (lam * y[i] / r0) - (sign * b * yaw_rate[i] + r0 * spin_rate[i]) / v
+            xi_y = ydot[i, s] / v - yaw[i]
+            phi = yaw_rate[i] / v - sign * angle_s / r0
+            fx = -f11r * scale * xi_x
+            fy = -f22r * scale * xi_y - f23r * scale**1.5 * phi  # (ab)^{3/2} ∝ N
+            # Shen–Hedrick–Elkins saturation, zero without contact
+            limit = mu * n
+            f = math.hypot(fx, fy)
+            k = 0.0
+            if limit > 0.0 and f > 0.0:
+                x = f / limit
+                k = limit * (x - x**2 / 3.0 + x**3 / 27.0 if x <= 3.0 else 1.0) / f
+            fx *= k
+            fy *= k
+            # flange: the left wheel's flange meets the left rail when the wheelset moves left
+            over = max(sign * y[i] - clearance, 0.0)
+            fl = k_flange * over
+            normal[i, s] = n
+            lateral[i, s] = -(fy - sign * n * math.sin(angle_s) - sign * fl)
+            longitudinal[i, s] = -fx
+            flange[i, s] = fl
+    return normal, lateral, longitudinal, flange
 
 
 def reference_constants(law: WheelRailLaw, normal_force_N: float) -> tuple[float, ...]:

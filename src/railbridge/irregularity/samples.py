@@ -27,6 +27,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
@@ -86,28 +87,10 @@ class IrregularitySample:
         kick the wheel–rail contact every dx / v).
         """
         x = np.asarray(x_m, dtype=float)
-        n = self.values.shape[1]
-        s = (x - self.x0_m) / self.dx_m
-        i0 = np.floor(s).astype(int)
-        t = s - i0
-        i0 %= n  # the record is periodic
-        i1 = (i0 + 1) % n
-        y0, y1 = self.values[:, i0], self.values[:, i1]
-        m0, m1 = self.slopes[:, i0] * self.dx_m, self.slopes[:, i1] * self.dx_m
-        t2, t3 = t * t, t * t * t
-        vals = (
-            (2 * t3 - 3 * t2 + 1) * y0
-            + (t3 - 2 * t2 + t) * m0
-            + (-2 * t3 + 3 * t2) * y1
-            + (t3 - t2) * m1
+        vals, slopes = _hermite_at(
+            self.values, self.slopes, self.x0_m, self.dx_m, np.ascontiguousarray(x).reshape(-1)
         )
-        slopes = (
-            (6 * t2 - 6 * t) * y0
-            + (3 * t2 - 4 * t + 1) * m0
-            + (-6 * t2 + 6 * t) * y1
-            + (3 * t2 - 2 * t) * m1
-        ) / self.dx_m
-        return vals, slopes
+        return vals.reshape(4, *x.shape), slopes.reshape(4, *x.shape)
 
     def rails(self, x_m: ArrayLike) -> RailIrregularity:
         """Left and right rail irregularity at ``x_m`` (see the module docstring)."""
@@ -208,3 +191,35 @@ def _bin_variances(spectrum: str, omega: NDArray, omega_min: float, omega_max: f
         s_pts = psd(points[used], component, spectrum)
         out[i, used] = half[used] * (s_pts @ weights)
     return out
+
+
+@numba.njit(cache=True, nogil=True)
+def _hermite_at(values, slopes, x0, dx, x):
+    """Cubic Hermite interpolation of the periodic grid (values, exact slopes) at x, for
+    each component: returns values and slopes, shape (n_components, x.size)."""
+    n_c, n = values.shape
+    vals = np.empty((n_c, x.size))
+    ders = np.empty((n_c, x.size))
+    for k in range(x.size):
+        s = (x[k] - x0) / dx
+        i0 = int(np.floor(s))
+        t = s - i0
+        i0 %= n  # the record is periodic
+        i1 = (i0 + 1) % n
+        t2, t3 = t * t, t * t * t
+        for c in range(n_c):
+            y0, y1 = values[c, i0], values[c, i1]
+            m0, m1 = slopes[c, i0] * dx, slopes[c, i1] * dx
+            vals[c, k] = (
+                (2 * t3 - 3 * t2 + 1) * y0
+                + (t3 - 2 * t2 + t) * m0
+                + (-2 * t3 + 3 * t2) * y1
+                + (t3 - t2) * m1
+            )
+            ders[c, k] = (
+                (6 * t2 - 6 * t) * y0
+                + (3 * t2 - 4 * t + 1) * m0
+                + (-6 * t2 + 6 * t) * y1
+                + (3 * t2 - 2 * t) * m1
+            ) / dx
+    return vals, ders

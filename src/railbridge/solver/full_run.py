@@ -36,6 +36,7 @@ from numpy.typing import NDArray
 from railbridge.contact.wheel_rail import WheelRailLaw, reference_constants, wheelset_forces
 from railbridge.errors import NumericalError
 from railbridge.irregularity.samples import IrregularitySample
+from railbridge.solver.kernels import hertz_newton
 from railbridge.solver.reduced_track import RailSupport, blend_weight
 from railbridge.solver.structural import NewmarkState, StructuralNewmark
 from railbridge.solver.track_lines import TrackGeometry
@@ -123,43 +124,14 @@ def _support_terms(sup: RailSupport | None) -> tuple[float, float, float]:
     return sup.stiffness_N_per_m, sup.mass_kg, sup.damping_N_s_per_m
 
 
-def _vertical_contact(
-    p_prev: NDArray,
-    a_vv: NDArray,
-    series: NDArray,
-    rail_z_fixed: NDArray,
-    delta0: NDArray,
-    wheel_z: NDArray,
-    g_hertz: float,
-) -> tuple[NDArray, NDArray]:
-    """Newton on the Hertz forces P of every wheelset (2 × 2, inverted in closed form).
-
-    Rail displacement w = w_fixed − A ΔP − series·P, compression δ = δ₀ + w − z_wheel,
-    P = (δ⁺/G)^{3/2}. Returns ΔP = P − P_prev and δ at the converged P.
-    """
-    p = p_prev.copy()
-    series_l, series_r = series[:, 0], series[:, 1]
-    a11, a12, a21, a22 = a_vv[:, 0, 0], a_vv[:, 0, 1], a_vv[:, 1, 0], a_vv[:, 1, 1]
-    for _ in range(_NEWTON_ITERATIONS):
-        dp = p - p_prev
-        w_rail = rail_z_fixed - np.einsum("nab,nb->na", a_vv, dp) - series * p
-        delta = delta0 + w_rail - wheel_z
-        pos = np.maximum(delta, 0.0)
-        h = (pos / g_hertz) ** 1.5
-        dh = 1.5 * np.sqrt(pos) / g_hertz**1.5
-        # J = I + diag(dh) (A + diag(series)); solve J Δ = p − h
-        j11 = 1.0 + dh[:, 0] * (a11 + series_l)
-        j12 = dh[:, 0] * a12
-        j21 = dh[:, 1] * a21
-        j22 = 1.0 + dh[:, 1] * (a22 + series_r)
-        r1, r2 = p[:, 0] - h[:, 0], p[:, 1] - h[:, 1]
-        det = j11 * j22 - j12 * j21
-        p = np.maximum(
-            p - np.column_stack([(j22 * r1 - j12 * r2) / det, (j11 * r2 - j21 * r1) / det]), 0.0
-        )
-    dp = p - p_prev
-    w_rail = rail_z_fixed - np.einsum("nab,nb->na", a_vv, dp) - series * p
-    return dp, delta0 + w_rail - wheel_z
+def _vertical_contact(p_prev, comp, series, rail_z_fixed, delta0, cp, g_hertz):
+    """Hertz forces by Newton (:func:`railbridge.solver.kernels.hertz_newton`) with the
+    wheelsets' vertical compliance block and the contact points' heights."""
+    a_vv = np.ascontiguousarray(comp[:, :2, :2])
+    wheel_z = np.ascontiguousarray(cp[:, :, 2])
+    return hertz_newton(
+        p_prev, a_vv, series, rail_z_fixed, delta0, wheel_z, g_hertz, _NEWTON_ITERATIONS
+    )
 
 
 @dataclass
@@ -371,9 +343,7 @@ def simulate_full(
         )
         rail_z_fixed = (0.0 if rigid else one_minus * sup_z.x) + w0 + z_irr
         # 3. vertical contact forces
-        dp, delta = _vertical_contact(
-            p_prev, comp[:, :2, :2], series, rail_z_fixed, delta0, cp[:, :, 2], g_hertz
-        )
+        dp, delta = _vertical_contact(p_prev, comp, series, rail_z_fixed, delta0, cp, g_hertz)
         # 4. lateral forces, explicit in the rail's lateral motion
         ys_star, vs_star, c_dyn, series_y = _lateral_rail(
             None if rigid else lateral, integrator.c, comp, q_prev, one_minus, alpha

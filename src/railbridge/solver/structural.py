@@ -69,6 +69,9 @@ class StructuralNewmark:
         self.mass = sp.csr_array(mass)
         self.damping = sp.csr_array(damping)
         self.stiffness = sp.csr_array(stiffness)
+        # M and C are symmetric: the history product reads their upper triangles only
+        self._mass_upper = sp.csr_array(sp.triu(self.mass, format="csr"))
+        self._damping_upper = sp.csr_array(sp.triu(self.damping, format="csr"))
         self.c = (
             1.0 / (beta * dt**2),  # a0
             gamma / (beta * dt),  # a1
@@ -102,7 +105,7 @@ class StructuralNewmark:
     def history_load(self, state: NewmarkState) -> NDArray:
         """The part of the step's right-hand side carried by the current state,
         M (a0 u + a2 v + a3 a) + C (a1 u + a4 v + a5 a)."""
-        m, c = self.mass, self.damping
+        m, c = self._mass_upper, self._damping_upper
         return newmark_history(
             m.indptr,
             m.indices,

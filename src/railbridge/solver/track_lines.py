@@ -32,8 +32,7 @@ import scipy.sparse as sp
 from numpy.typing import NDArray
 
 from railbridge.fem import Dof
-from railbridge.solver.kernels import accumulate_columns
-from railbridge.solver.moving_load import hermite_shape
+from railbridge.solver.kernels import accumulate_columns, locate_on_line
 from railbridge.solver.structural import StructuralNewmark
 from railbridge.structure.model import Structure
 from railbridge.track.builder import RAIL_HALF_GAUGE_M
@@ -99,35 +98,16 @@ class TrackGeometry:
 
     # ------------------------------------------------------------------ rows
     def _locate(self, lines: list[_Line], x: NDArray):
+        """Row coefficients of the points ``x`` on these lines (−1 / 0 off the lines)."""
         n = x.size
         dofs = -np.ones((n, 10), dtype=np.int64)
         vert = np.zeros((n, 10))
         lat = np.zeros((n, 10))
         station = -np.ones(n, dtype=np.int64)
         for li in lines:
-            inside = (x >= li.x[0]) & (x <= li.x[-1])
-            if not inside.any():
-                continue
-            xi_pts = x[inside]
-            e = np.clip(np.searchsorted(li.x, xi_pts, side="right") - 1, 0, li.x.size - 2)
-            length = li.x[e + 1] - li.x[e]
-            xi = np.clip((xi_pts - li.x[e]) / length, 0.0, 1.0)
-            h = hermite_shape(xi)  # (m, 4)
-            d = np.concatenate([li.dofs[e], li.dofs[e + 1]], axis=1)  # (m, 10)
-            cv = np.zeros((xi.size, 10))
-            cl = np.zeros((xi.size, 10))
-            # node a: 0 uz, 1 ry, 2 uy, 3 rz, 4 rx ; node b: 5..9
-            cv[:, 0], cv[:, 1] = h[:, 0], -h[:, 1] * length  # θ_y = −dw/dx
-            cv[:, 5], cv[:, 6] = h[:, 2], -h[:, 3] * length
-            cv[:, 4], cv[:, 9] = li.y_off * (1.0 - xi), li.y_off * xi
-            cl[:, 2], cl[:, 3] = h[:, 0], h[:, 1] * length  # θ_z = +dv/dx
-            cl[:, 7], cl[:, 8] = h[:, 2], h[:, 3] * length
-            cl[:, 4], cl[:, 9] = -li.z_off * (1.0 - xi), -li.z_off * xi
-            removed = d < 0
-            cv[removed] = 0.0
-            cl[removed] = 0.0
-            dofs[inside], vert[inside], lat[inside] = d, cv, cl
-            station[inside] = li.station0 + e
+            locate_on_line(
+                x, li.x, li.dofs, li.y_off, li.z_off, li.station0, dofs, vert, lat, station
+            )
         return dofs, vert, lat, station
 
     def rows(self, x_m: NDArray, weight: NDArray | None = None) -> ContactRows:
@@ -205,7 +185,8 @@ class TrackGeometry:
         on = rows.station >= 0
         if on.any():
             g = self.blocks[rows.station[on]]
-            out[on] = np.einsum("nak,nkl,nbl->nab", r[on], g, r[on])
+            r_on = r[on]
+            out[on] = r_on @ g @ r_on.transpose(0, 2, 1)
         return out
 
     def response(self, rows: ContactRows, vertical_N: NDArray, lateral_N: NDArray) -> NDArray:
