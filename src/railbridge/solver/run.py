@@ -149,5 +149,6 @@ def run_scenario(
         irregularity=_irregularity(scenario, plan, train.axle_offsets_m),
         progress=report,
     )
+    report(0)  # set-up done
     history = model.simulate(train, context)
     return assemble_result(history, structure, scenario, plan.decimate)

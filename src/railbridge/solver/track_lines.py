@@ -41,7 +41,7 @@ from railbridge.track.rail import rail_by_name
 __all__ = ["ContactRows", "TrackGeometry", "track_geometry"]
 
 _GREEN_DROP = 1e-8
-_GREEN_CHUNK = 512
+_GREEN_CHUNK = 256
 _COMPONENTS = (Dof.UZ, Dof.RY, Dof.UY, Dof.RZ, Dof.RX)
 
 
@@ -95,6 +95,7 @@ class TrackGeometry:
         self.x_range = (min(li.x[0] for li in left), max(li.x[-1] for li in left))
         self.green: sp.csc_array | None = None
         self.blocks: NDArray | None = None
+        self._integrator: StructuralNewmark | None = None
 
     # ------------------------------------------------------------------ rows
     def _locate(self, lines: list[_Line], x: NDArray):
@@ -128,6 +129,22 @@ class TrackGeometry:
 
     # ------------------------------------------------------------------ Green's functions
     def factor_green(self, integrator: StructuralNewmark) -> None:
+        """Attach the integrator whose K_eff⁻¹ the Green's functions are of.
+
+        They are computed on first need (:meth:`compliance`, or :meth:`response` of a
+        nonzero force change): a moving-force run, whose forces never change, never pays
+        for them.
+        """
+        self._integrator = integrator
+        self.green = self.blocks = None
+
+    def _ensure_green(self) -> None:
+        if self.green is None:
+            if self._integrator is None:
+                raise RuntimeError("factor_green(integrator) must come first")
+            self._compute_green(self._integrator)
+
+    def _compute_green(self, integrator: StructuralNewmark) -> None:
         """Compute the Green's columns and the 20 × 20 station blocks (once per run)."""
         support = np.unique(
             np.concatenate([li.dofs[li.dofs >= 0] for li in self.left + self.right])
@@ -184,6 +201,7 @@ class TrackGeometry:
         out = np.zeros((n, 4, 4))
         on = rows.station >= 0
         if on.any():
+            self._ensure_green()
             g = self.blocks[rows.station[on]]
             r_on = r[on]
             out[on] = r_on @ g @ r_on.transpose(0, 2, 1)
@@ -200,6 +218,9 @@ class TrackGeometry:
             "nsk,ns->nk", rows.lateral, lateral_N
         )
         keep = (rows.dofs >= 0) & (w != 0.0)
+        if not keep.any():
+            return np.zeros(self.n_dofs)
+        self._ensure_green()
         cols = self._col_of[rows.dofs[keep]]
         if np.any(cols < 0):
             raise ValueError("a contact force acts on a DOF without a Green's function")
