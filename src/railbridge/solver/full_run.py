@@ -214,7 +214,7 @@ def _lateral_rail(lateral, c, comp, q_prev, one_minus, alpha):
     return ys_star, vs_star, comp[:, [2, 3], [2, 3]] + c_sup, series_y
 
 
-def _vehicle_rates(train: Train, system, veh: ZhaiState, s_int: NDArray, forces):
+def _vehicle_rates(train: Train, system, veh: ZhaiState, s_int: NDArray, forces, transfer):
     """Vehicle accelerations and Maxwell rates under the contact forces (on the wheels:
     −longitudinal, −Q, +P of the forces on the rail)."""
     n_ws = forces.normal_N.shape[0]
@@ -222,7 +222,7 @@ def _vehicle_rates(train: Train, system, veh: ZhaiState, s_int: NDArray, forces)
     wheel_force[:, :, 0] = -forces.longitudinal_on_rail_N
     wheel_force[:, :, 1] = -forces.lateral_on_rail_N
     wheel_force[:, :, 2] = forces.normal_N
-    gen = generalized_wheelset_forces(train, wheel_force.reshape(train.n_cars, 4, 2, 3))
+    gen = generalized_wheelset_forces(train, wheel_force.reshape(train.n_cars, 4, 2, 3), transfer)
     return vehicle_rates(system, veh.x, veh.v, s_int, gen)
 
 
@@ -257,9 +257,8 @@ class _Recorder:
         rec, obs, dofs = self.rec, self.observe, self.train.dofs
         l_c = self.train.vehicle.geometry.bogie_half_distance_m
         rec["t"][i] = t
-        rec["u"][i] = obs @ state.u
-        rec["v"][i] = obs @ state.v
-        rec["a"][i] = obs @ state.a
+        uva = obs @ np.column_stack([state.u, state.v, state.a])
+        rec["u"][i], rec["v"][i], rec["a"][i] = uva[:, 0], uva[:, 1], uva[:, 2]
         rec["p"][i] = p
         rec["q"][i] = q
         zc = qdd[np.asarray(dofs.carbody_z)]
@@ -376,7 +375,7 @@ def simulate_full(
         if not rigid:
             sup_z.a = (-kz * sup_z.x - cz * sup_z.v - one_minus * p) / mz
             lateral.update(integrator.c, dt, ys_star, one_minus, dq)
-        qdd, sdot = _vehicle_rates(train, system, veh, s_int, forces)
+        qdd, sdot = _vehicle_rates(train, system, veh, s_int, forces, transfer)
         veh.a = qdd
         sdot_prev = sdot
         p_prev, q_prev = p, q_new

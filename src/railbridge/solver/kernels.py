@@ -17,10 +17,12 @@ from numpy.typing import NDArray
 __all__ = [
     "accumulate_columns",
     "flushed_copy",
+    "gather_rows",
     "hertz_newton",
     "locate_on_line",
     "newmark_finish",
     "newmark_history",
+    "scatter_rows",
 ]
 
 
@@ -186,3 +188,39 @@ def locate_on_line(x, line_x, line_dofs, y_off, z_off, station0, dofs, vert, lat
                 vert[k, j] = 0.0
                 lat[k, j] = 0.0
         station[k] = station0 + e
+
+
+@numba.njit(cache=True, nogil=True)
+def gather_rows(u, dofs, vertical, lateral):
+    """Vertical and lateral displacement (n, 2) of the contact points: Σ_k coef · u[dof_k]
+    over each row's 20 DOFs (a removed DOF, −1, contributes nothing)."""
+    n, n_k = dofs.shape
+    w = np.zeros((n, 2))
+    y = np.zeros((n, 2))
+    for i in range(n):
+        for k in range(n_k):
+            d = dofs[i, k]
+            if d < 0:
+                continue
+            x = u[d]
+            for s in range(2):
+                w[i, s] += vertical[i, s, k] * x
+                y[i, s] += lateral[i, s, k] * x
+    return w, y
+
+
+@numba.njit(cache=True, nogil=True)
+def scatter_rows(dofs, vertical, lateral, vertical_N, lateral_N, n_dofs):
+    """Nodal load vector (n_dofs,) of contact forces (n, 2) through the rows' coefficients."""
+    f = np.zeros(n_dofs)
+    n, n_k = dofs.shape
+    for i in range(n):
+        for k in range(n_k):
+            d = dofs[i, k]
+            if d < 0:
+                continue
+            acc = 0.0
+            for s in range(2):
+                acc += vertical[i, s, k] * vertical_N[i, s] + lateral[i, s, k] * lateral_N[i, s]
+            f[d] += acc
+    return f

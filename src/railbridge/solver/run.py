@@ -133,6 +133,8 @@ def run_scenario(
     )
     geometry = track_geometry(structure, scenario.track.rail)
     geometry.factor_green(integrator)
+    if model.needs_compliance:
+        geometry.ensure_green()
 
     def report(step: int) -> None:
         if progress is not None and step % _PROGRESS_EVERY == 0:

@@ -32,7 +32,12 @@ import scipy.sparse as sp
 from numpy.typing import NDArray
 
 from railbridge.fem import Dof
-from railbridge.solver.kernels import accumulate_columns, locate_on_line
+from railbridge.solver.kernels import (
+    accumulate_columns,
+    gather_rows,
+    locate_on_line,
+    scatter_rows,
+)
 from railbridge.solver.structural import StructuralNewmark
 from railbridge.structure.model import Structure
 from railbridge.track.builder import RAIL_HALF_GAUGE_M
@@ -61,19 +66,18 @@ class ContactRows:
 
     def gather(self, u: NDArray) -> tuple[NDArray, NDArray]:
         """Vertical and lateral displacement (n, 2) of the contact points."""
-        vals = u[np.maximum(self.dofs, 0)] * (self.dofs >= 0)
-        return (
-            np.einsum("nsk,nk->ns", self.vertical, vals),
-            np.einsum("nsk,nk->ns", self.lateral, vals),
-        )
+        return gather_rows(u, self.dofs, self.vertical, self.lateral)
 
     def scatter(self, vertical_N: NDArray, lateral_N: NDArray, n_dofs: int) -> NDArray:
         """Nodal load vector of forces (n, 2) on the structure at the contact points."""
-        w = np.einsum("nsk,ns->nk", self.vertical, vertical_N) + np.einsum(
-            "nsk,ns->nk", self.lateral, lateral_N
+        return scatter_rows(
+            self.dofs,
+            self.vertical,
+            self.lateral,
+            np.ascontiguousarray(vertical_N, dtype=float),
+            np.ascontiguousarray(lateral_N, dtype=float),
+            n_dofs,
         )
-        keep = self.dofs >= 0
-        return np.bincount(self.dofs[keep], weights=w[keep], minlength=n_dofs)
 
 
 @dataclass(frozen=True)
@@ -138,7 +142,8 @@ class TrackGeometry:
         self._integrator = integrator
         self.green = self.blocks = None
 
-    def _ensure_green(self) -> None:
+    def ensure_green(self) -> None:
+        """Compute the Green's functions now (part of a run's set-up), if not done yet."""
         if self.green is None:
             if self._integrator is None:
                 raise RuntimeError("factor_green(integrator) must come first")
@@ -201,7 +206,7 @@ class TrackGeometry:
         out = np.zeros((n, 4, 4))
         on = rows.station >= 0
         if on.any():
-            self._ensure_green()
+            self.ensure_green()
             g = self.blocks[rows.station[on]]
             r_on = r[on]
             out[on] = r_on @ g @ r_on.transpose(0, 2, 1)
@@ -220,7 +225,7 @@ class TrackGeometry:
         keep = (rows.dofs >= 0) & (w != 0.0)
         if not keep.any():
             return np.zeros(self.n_dofs)
-        self._ensure_green()
+        self.ensure_green()
         cols = self._col_of[rows.dofs[keep]]
         if np.any(cols < 0):
             raise ValueError("a contact force acts on a DOF without a Green's function")

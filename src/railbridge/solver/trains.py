@@ -85,6 +85,9 @@ class TrainModelEntry:
 
     build: Callable[[Scenario, Structure], TrainPart]
     simulate: Callable[[TrainPart, RunContext], RunHistory]
+    #: the model's contact forces depend on the track's local compliance, so it needs the
+    #: Green's functions (moving forces do not: their loads never change)
+    needs_compliance: bool = True
 
 
 # ---- full 35-DOF vehicles
@@ -274,6 +277,8 @@ def _simulate_simple(part: TrainPart, ctx: RunContext) -> RunHistory:
 #: One (build, simulate) pair per train model (module docstring).
 TRAIN_MODELS: dict[TrainModel, TrainModelEntry] = {
     TrainModel.FULL: TrainModelEntry(_build_full, _simulate_full),
-    TrainModel.MOVING_FORCE: TrainModelEntry(_build_moving_force, _simulate_simple),
+    TrainModel.MOVING_FORCE: TrainModelEntry(
+        _build_moving_force, _simulate_simple, needs_compliance=False
+    ),
     TrainModel.SPRUNG_MASS: TrainModelEntry(_build_sprung_mass, _simulate_simple),
 }

@@ -183,15 +183,19 @@ def contact_point_transfer(train: Train) -> np.ndarray:
     )
 
 
-def generalized_wheelset_forces(train: Train, wheel_forces_N: np.ndarray) -> np.ndarray:
+def generalized_wheelset_forces(
+    train: Train, wheel_forces_N: np.ndarray, transfer: np.ndarray | None = None
+) -> np.ndarray:
     """Generalised forces (n_cars, 4, 5) of rail-on-wheel forces at the contact points.
 
     ``wheel_forces_N`` has shape (n_cars, 4, 2, 3): (car, axle, side, [F_x, F_y, F_z]) in
     track axes. Q = Σ_sides Tᵀ F, e.g. roll moment y F_z + r₀ F_y, pitch −r₀ F_x,
     yaw −y F_x. Moments of the creep spin moment M_z about the contact normal can be added
-    to the yaw entry by the caller.
+    to the yaw entry by the caller. ``transfer`` is :func:`contact_point_transfer` of the
+    train, when the caller has it already (the time loop).
     """
-    transfer = contact_point_transfer(train)  # (side, xyz, dof)
+    if transfer is None:
+        transfer = contact_point_transfer(train)  # (side, xyz, dof)
     return np.einsum("sxd,casx->cad", transfer, wheel_forces_N)
 
 
