@@ -86,23 +86,29 @@ class FullHistory:
     carbody_lateral_acceleration: NDArray
 
 
+#: Rail irregularity from the sample's components (vertical, alignment, cross-level, gauge):
+#: rows z_L, z_R, y_L, y_R = (z ± c/2, y ± g/2), left rail +y (irregularity.samples)
+_RAIL_SIDES = np.array(
+    [[1.0, 0.0, 0.5, 0.0], [1.0, 0.0, -0.5, 0.0], [0.0, 1.0, 0.0, 0.5], [0.0, 1.0, 0.0, -0.5]]
+)
+
+
 def _irregularity_at(setup: FullRunSetup, x: NDArray, travelled: NDArray):
-    """Rail irregularity (z_L, z_R, y_L, y_R) and slopes at x, tapered in over the ramp."""
+    """Rail irregularity (z_L, z_R, y_L, y_R) and slopes at x, tapered in over the ramp:
+    z, y, dz/dx, dy/dx each (n, 2) with columns [left, right]."""
     n = x.size
     if setup.irregularity is None:
         z = np.zeros((n, 2))
         return z, z, z.copy(), z.copy()
-    r = setup.irregularity.rails(x)
+    vals, slopes = setup.irregularity.at(x)
     ramp = (
         np.clip(travelled / setup.irregularity_ramp_m, 0.0, 1.0)
         if setup.irregularity_ramp_m > 0
         else np.ones(n)
     )
-    z = np.column_stack([r.z_left_m, r.z_right_m]) * ramp[:, None]
-    y = np.column_stack([r.y_left_m, r.y_right_m]) * ramp[:, None]
-    dz = np.column_stack([r.dz_left_dx, r.dz_right_dx]) * ramp[:, None]
-    dy = np.column_stack([r.dy_left_dx, r.dy_right_dx]) * ramp[:, None]
-    return z, y, dz, dy
+    rails = (_RAIL_SIDES @ vals).T * ramp[:, None]
+    rail_slopes = (_RAIL_SIDES @ slopes).T * ramp[:, None]
+    return rails[:, :2], rails[:, 2:], rail_slopes[:, :2], rail_slopes[:, 2:]
 
 
 def _static_start(train: Train, system, setup: FullRunSetup, p0: NDArray):
@@ -233,6 +239,7 @@ class _Recorder:
     rec: dict
     observe: object
     train: Train
+    carbody: tuple[NDArray, NDArray, NDArray, NDArray]  # z, pitch, y, yaw DOFs of every car
 
     @classmethod
     def create(cls, n_steps: int, observe, train: Train, p0: NDArray) -> _Recorder:
@@ -250,21 +257,23 @@ class _Recorder:
             "cl": np.zeros((n_rec, n_cars, 2)),
         }
         rec["p"][0] = p0
-        return cls(rec, observe, train)
+        dofs = train.dofs
+        carbody = tuple(
+            np.asarray(getattr(dofs, name))
+            for name in ("carbody_z", "carbody_pitch", "carbody_y", "carbody_yaw")
+        )
+        return cls(rec, observe, train, carbody)
 
     def store(self, i: int, t: float, state: NewmarkState, p, q, qdd) -> None:
         """Row i: observed structure, wheel forces, carbody accelerations over both bogies."""
-        rec, obs, dofs = self.rec, self.observe, self.train.dofs
+        rec, obs = self.rec, self.observe
         l_c = self.train.vehicle.geometry.bogie_half_distance_m
         rec["t"][i] = t
         uva = obs @ np.column_stack([state.u, state.v, state.a])
         rec["u"][i], rec["v"][i], rec["a"][i] = uva[:, 0], uva[:, 1], uva[:, 2]
         rec["p"][i] = p
         rec["q"][i] = q
-        zc = qdd[np.asarray(dofs.carbody_z)]
-        pitch = qdd[np.asarray(dofs.carbody_pitch)]
-        yc = qdd[np.asarray(dofs.carbody_y)]
-        yaw = qdd[np.asarray(dofs.carbody_yaw)]
+        zc, pitch, yc, yaw = (qdd[d] for d in self.carbody)
         rec["cv"][i] = np.column_stack([zc - l_c * pitch, zc + l_c * pitch])
         rec["cl"][i] = np.column_stack([yc + l_c * yaw, yc - l_c * yaw])
 
