@@ -98,10 +98,6 @@ class StructuralNewmark:
             b[np.abs(b) < _FLUSH] = 0.0
         return self.factor.solve(b)
 
-    def solve_many(self, rhs: NDArray) -> NDArray:
-        """K_eff⁻¹ B for many right-hand sides (n × m) at once (the Green's functions)."""
-        return self.solve(rhs)
-
     def history_load(self, state: NewmarkState) -> NDArray:
         """The part of the step's right-hand side carried by the current state,
         M (a0 u + a2 v + a3 a) + C (a1 u + a4 v + a5 a)."""

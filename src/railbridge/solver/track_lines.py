@@ -160,7 +160,7 @@ class TrackGeometry:
             block = support[start : start + _GREEN_CHUNK]
             rhs = np.zeros((n, block.size))
             rhs[block, np.arange(block.size)] = 1.0
-            g = integrator.solve_many(rhs).T  # one Green's function per row
+            g = integrator.solve(rhs).T  # one Green's function per row (level-3 block solves)
             mag = np.abs(g)
             keep = mag > _GREEN_DROP * mag.max(axis=1, keepdims=True)
             col, row = np.nonzero(keep)  # by column, then by row: CSC order
