@@ -12,8 +12,8 @@ from __future__ import annotations
 import numpy as np
 
 from railbridge.fem import Dof, energy_fractions, lowest_modes
+from railbridge.fem.parts import NodeKind
 from railbridge.params import default_scenario, scenario_from_dict
-from railbridge.structure.build import NodeKind
 from railbridge.structure.model import build_structure
 
 _CASES = {"intact": [], "#3 80 %": [3], "#5 80 %": [5], "#7 80 %": [7]}

@@ -22,10 +22,17 @@ Kalker coefficients: the table of verification.md §3 (Kalker 1990, Table E.3) f
 
 from __future__ import annotations
 
+import numba
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["kalker_coefficients", "linear_creep_forces", "saturate_she", "she_factor"]
+__all__ = [
+    "kalker_coefficients",
+    "linear_creep_forces",
+    "saturate_she",
+    "she_factor",
+    "she_ratio",
+]
 
 # Axis ratios of the table: g = a/b for a ≤ b, then b/a for a > b (given as "b/a" rows).
 _AB = np.array([0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0])
@@ -119,10 +126,19 @@ def linear_creep_forces(
     return fx, fy
 
 
+def _she(x: float) -> float:
+    """F'/(μN) = x − x²/3 + x³/27 for x ≤ 3, else 1 (one home of the formula)."""
+    return x - x**2 / 3.0 + x**3 / 27.0 if x <= 3.0 else 1.0
+
+
+#: :func:`she_factor` of one value, compiled, for the compiled contact kernels.
+she_ratio = numba.njit(cache=True)(_she)
+_she_ufunc = numba.vectorize(["float64(float64)"], cache=True)(_she)
+
+
 def she_factor(x: ArrayLike) -> NDArray:
     """Shen–Hedrick–Elkins saturated ratio F'/(μN) as a function of x = F/(μN) ≥ 0."""
-    x = np.asarray(x, dtype=float)
-    return np.where(x <= 3.0, x - x**2 / 3.0 + x**3 / 27.0, 1.0)
+    return np.asarray(_she_ufunc(np.asarray(x, dtype=float)))
 
 
 def saturate_she(

@@ -23,6 +23,7 @@ from __future__ import annotations
 
 from enum import StrEnum
 
+import numba
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.optimize import brentq
@@ -35,6 +36,7 @@ __all__ = [
     "hertz_coefficients",
     "hertz_constant",
     "hertz_force",
+    "hertz_point",
     "hertz_stiffness",
 ]
 
@@ -56,10 +58,21 @@ def hertz_constant(wheel_radius_m: ArrayLike, tread: TreadKind = TreadKind.CONIC
     return 3.86e-8 * r**-0.115
 
 
+def _hertz(compression_m: float, contact_constant: float) -> float:
+    """P = (δ/G)^{3/2} for δ > 0, else 0 (one wheel; the one home of the formula)."""
+    return (compression_m / contact_constant) ** 1.5 if compression_m > 0.0 else 0.0
+
+
+#: :func:`hertz_force` of one wheel, compiled, for the compiled contact kernels.
+hertz_point = numba.njit(cache=True)(_hertz)
+_hertz_ufunc = numba.vectorize(["float64(float64, float64)"], cache=True)(_hertz)
+
+
 def hertz_force(compression_m: ArrayLike, contact_constant: ArrayLike) -> NDArray:
     """Normal force P = (δ/G)^{3/2} for δ > 0, zero when the wheel lifts off."""
-    d = np.asarray(compression_m, dtype=float)
-    return np.where(d > 0.0, (np.maximum(d, 0.0) / contact_constant) ** 1.5, 0.0)
+    return np.asarray(
+        _hertz_ufunc(np.asarray(compression_m, dtype=float), np.asarray(contact_constant, float))
+    )
 
 
 def hertz_approach(force_N: ArrayLike, contact_constant: ArrayLike) -> NDArray:

@@ -36,8 +36,8 @@ import numba
 import numpy as np
 from numpy.typing import NDArray
 
-from railbridge.contact.creep import kalker_coefficients
-from railbridge.contact.hertz import contact_ellipse
+from railbridge.contact.creep import kalker_coefficients, she_ratio
+from railbridge.contact.hertz import contact_ellipse, hertz_point
 
 __all__ = ["WheelRailForces", "WheelRailLaw", "reference_constants", "wheelset_forces"]
 
@@ -176,7 +176,7 @@ def _wheel_forces(delta, y, ydot, yaw, yaw_rate, spin_rate, constants):
         for s in range(2):
             sign = 1.0 if s == 0 else -1.0  # left, right
             d = delta[i, s]
-            n = (d / g) ** 1.5 if d > 0.0 else 0.0  # Hertz
+            n = hertz_point(d, g)
             scale = (n / n_ref) ** (2.0 / 3.0)  # Kalker's coefficients ∝ (ab) ∝ N^{2/3}
             angle_s = angle + sign * gradient * y[i]
             xi_x = -sign * (lam * y[i] / r0) - (sign * b * yaw_rate[i] + r0 * spin_rate[i]) / v
@@ -190,7 +190,7 @@ def _wheel_forces(delta, y, ydot, yaw, yaw_rate, spin_rate, constants):
             k = 0.0
             if limit > 0.0 and f > 0.0:
                 x = f / limit
-                k = limit * (x - x**2 / 3.0 + x**3 / 27.0 if x <= 3.0 else 1.0) / f
+                k = limit * she_ratio(x) / f
             fx *= k
             fy *= k
             # flange: the left wheel's flange meets the left rail when the wheelset moves left

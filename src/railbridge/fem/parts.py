@@ -137,7 +137,11 @@ class ModelParts:
             self.rayleigh_mass.append(m)
 
     def add_springs(
-        self, dof_i: ArrayLike, dof_j: ArrayLike, stiffness: ArrayLike, damping: ArrayLike = None
+        self,
+        dof_i: ArrayLike,
+        dof_j: ArrayLike,
+        stiffness: ArrayLike,
+        damping: ArrayLike | None = None,
     ) -> None:
         """Spring–dampers between DOFs i and j (j = −1: ground); no damper if ``damping``
         is None."""

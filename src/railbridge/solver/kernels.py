@@ -14,6 +14,8 @@ import numba
 import numpy as np
 from numpy.typing import NDArray
 
+from railbridge.contact.hertz import hertz_point
+
 __all__ = [
     "accumulate_columns",
     "flushed_copy",
@@ -131,7 +133,7 @@ def hertz_newton(p_prev, a_vv, series, rail_z_fixed, delta0, wheel_z, g_hertz, i
             e1 = delta0[i, 1] + (rail_z_fixed[i, 1] - (a21 * d0 + a22 * d1) - s1 * p1)
             e1 -= wheel_z[i, 1]
             q0, q1 = max(e0, 0.0), max(e1, 0.0)
-            h0, h1 = (q0 / g_hertz) ** 1.5, (q1 / g_hertz) ** 1.5
+            h0, h1 = hertz_point(e0, g_hertz), hertz_point(e1, g_hertz)
             dh0, dh1 = 1.5 * math.sqrt(q0) / g15, 1.5 * math.sqrt(q1) / g15
             # J = I + diag(dh) (A + diag(s)); solve J Δ = p − h
             j11 = 1.0 + dh0 * (a11 + s0)

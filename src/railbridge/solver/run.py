@@ -25,13 +25,13 @@ from railbridge.errors import InputError
 from railbridge.irregularity import generate_sample
 from railbridge.irregularity.samples import IrregularitySample
 from railbridge.params.scenario import IrregularitySpectrum, Scenario, TrackModel
-from railbridge.results import FLIGHT_FRACTION, assemble_result
+from railbridge.results import assemble_result
 from railbridge.solver.structural import StructuralNewmark
 from railbridge.solver.track_lines import track_geometry
-from railbridge.solver.trains import MAX_OMEGA_DT, TRAIN_MODELS, RunContext
+from railbridge.solver.trains import TRAIN_MODELS, RunContext
 from railbridge.structure.model import Structure, build_structure
 
-__all__ = ["FLIGHT_FRACTION", "MAX_OMEGA_DT", "RunPlan", "plan_run", "run_scenario"]
+__all__ = ["RunPlan", "plan_run", "run_scenario"]
 
 _PROGRESS_EVERY = 500
 
@@ -132,7 +132,7 @@ def run_scenario(
         structure.mass, structure.damping, structure.stiffness, scenario.run.time_step_s
     )
     geometry = track_geometry(structure, scenario.track.rail)
-    geometry.factor_green(integrator)
+    geometry.use_integrator(integrator)
     if model.needs_compliance:
         geometry.ensure_green()
 

@@ -132,7 +132,7 @@ class TrackGeometry:
         return ContactRows(dofs, vertical, lateral, st)
 
     # ------------------------------------------------------------------ Green's functions
-    def factor_green(self, integrator: StructuralNewmark) -> None:
+    def use_integrator(self, integrator: StructuralNewmark) -> None:
         """Attach the integrator whose K_eff⁻¹ the Green's functions are of.
 
         They are computed on first need (:meth:`compliance`, or :meth:`response` of a
@@ -146,7 +146,7 @@ class TrackGeometry:
         """Compute the Green's functions now (part of a run's set-up), if not done yet."""
         if self.green is None:
             if self._integrator is None:
-                raise RuntimeError("factor_green(integrator) must come first")
+                raise RuntimeError("use_integrator(integrator) must come first")
             self._compute_green(self._integrator)
 
     def _compute_green(self, integrator: StructuralNewmark) -> None:

@@ -225,22 +225,13 @@ def _build_sprung_mass(scenario: Scenario, structure: Structure) -> TrainPart:
     return TrainPart(-cfg.car_length_m * np.arange(cfg.n_cars), sm)
 
 
-def _simulate_simple(part: TrainPart, ctx: RunContext) -> RunHistory:
-    """Moving forces (one zero 'car': they have no carbody) or one sprung mass per car."""
+def _simple_history(part: TrainPart, ctx: RunContext, loads: NDArray, carbody, **kw):
+    """Run the simple-vehicle kernel; each axle is two wheels carrying half its force.
+
+    ``carbody(acceleration)`` maps the kernel's (n_t, n_axles) vehicle accelerations to the
+    (n_t, n_cars, 2) carbody record; ``kw`` are the kernel's load arguments.
+    """
     offsets = part.axle_offsets_m
-    n_ax = offsets.size
-    sprung = ctx.scenario.train.model is TrainModel.SPRUNG_MASS
-    if sprung:
-        sm = part.vehicle
-        kw = dict(
-            sprung_mass_kg=np.full(n_ax, sm.sprung_mass_kg),
-            stiffness_N_per_m=np.full(n_ax, sm.stiffness_N_per_m),
-            damping_N_s_per_m=np.full(n_ax, sm.damping_N_s_per_m),
-        )
-        loads = np.full(n_ax, sm.sprung_mass_kg * GRAVITY_M_PER_S2)
-    else:
-        loads = np.asarray(part.vehicle.axle_loads_N, dtype=float)
-        kw = dict(axle_loads_N=loads)
     hist = simulate_simple(
         ctx.integrator,
         ctx.geometry,
@@ -253,11 +244,7 @@ def _simulate_simple(part: TrainPart, ctx: RunContext) -> RunHistory:
         **kw,
     )
     p_wheels = np.repeat(hist.contact_force_N, 2, axis=1) * 0.5
-    acc = hist.vehicle_acceleration_m_per_s2
-    carbody = np.zeros((hist.time_s.size, n_ax if sprung else 1, 2))
-    if sprung:  # the sprung mass is the carbody, at both bogie positions
-        carbody[:, :, 0] = acc
-        carbody[:, :, 1] = acc
+    vertical = carbody(hist.vehicle_acceleration_m_per_s2)
     return RunHistory(
         time_s=hist.time_s,
         observed_displacement=hist.structure_displacement,
@@ -267,10 +254,32 @@ def _simulate_simple(part: TrainPart, ctx: RunContext) -> RunHistory:
         wheel_lateral_force_N=np.zeros_like(p_wheels),
         static_wheel_load_N=np.repeat(loads, 2) * 0.5,
         wheel_labels=tuple(
-            f"axle{i + 1}.{side}" for i in range(n_ax) for side in ("left", "right")
+            f"axle{i + 1}.{side}" for i in range(offsets.size) for side in ("left", "right")
         ),
-        carbody_vertical_acceleration=carbody,
-        carbody_lateral_acceleration=np.zeros_like(carbody),
+        carbody_vertical_acceleration=vertical,
+        carbody_lateral_acceleration=np.zeros_like(vertical),
+    )
+
+
+def _simulate_moving_force(part: TrainPart, ctx: RunContext) -> RunHistory:
+    """Moving forces: no carbody, recorded as one 'car' of zeros (the schema has a car dim)."""
+    loads = np.asarray(part.vehicle.axle_loads_N, dtype=float)
+    return _simple_history(
+        part, ctx, loads, lambda acc: np.zeros((acc.shape[0], 1, 2)), axle_loads_N=loads
+    )
+
+
+def _simulate_sprung_mass(part: TrainPart, ctx: RunContext) -> RunHistory:
+    """One sprung mass per car: it is the carbody, at both bogie positions."""
+    sm, n_ax = part.vehicle, part.axle_offsets_m.size
+    return _simple_history(
+        part,
+        ctx,
+        np.full(n_ax, sm.sprung_mass_kg * GRAVITY_M_PER_S2),
+        lambda acc: np.repeat(acc[:, :, None], 2, axis=2),
+        sprung_mass_kg=np.full(n_ax, sm.sprung_mass_kg),
+        stiffness_N_per_m=np.full(n_ax, sm.stiffness_N_per_m),
+        damping_N_s_per_m=np.full(n_ax, sm.damping_N_s_per_m),
     )
 
 
@@ -278,7 +287,7 @@ def _simulate_simple(part: TrainPart, ctx: RunContext) -> RunHistory:
 TRAIN_MODELS: dict[TrainModel, TrainModelEntry] = {
     TrainModel.FULL: TrainModelEntry(_build_full, _simulate_full),
     TrainModel.MOVING_FORCE: TrainModelEntry(
-        _build_moving_force, _simulate_simple, needs_compliance=False
+        _build_moving_force, _simulate_moving_force, needs_compliance=False
     ),
-    TrainModel.SPRUNG_MASS: TrainModelEntry(_build_sprung_mass, _simulate_simple),
+    TrainModel.SPRUNG_MASS: TrainModelEntry(_build_sprung_mass, _simulate_sprung_mass),
 }

@@ -45,20 +45,16 @@ from railbridge.bridge.builder import (
 )
 from railbridge.bridge.girder import SpanGeometry, span_geometry
 from railbridge.fem import DofMap, Reduction, assemble_groups
-from railbridge.fem.parts import ModelParts, NodeKind, spring_group
+from railbridge.fem.parts import ModelParts, spring_group
 from railbridge.params.scenario import BridgeConfig, TrackConfig, TrackModel
 from railbridge.track.ballasted_track import BallastedNodes, BallastedTrack
-from railbridge.track.builder import RAIL_HALF_GAUGE_M, DeckLine, Girders, RailSupportSpec
+from railbridge.track.builder import DeckLine, Girders, RailSupportSpec
 from railbridge.track.no_track import NoTrack
-from railbridge.track.slab_track import MORTAR_REFERENCE_FREQUENCY_HZ, SlabTrack
+from railbridge.track.slab_track import SlabTrack
 
 __all__ = [
-    "MORTAR_REFERENCE_FREQUENCY_HZ",
-    "RAIL_HALF_GAUGE_M",
     "TRACK_BUILDERS",
-    "BallastedNodes",
     "FullModel",
-    "NodeKind",
     "assemble_full_model",
 ]
 
@@ -95,18 +91,14 @@ class FullModel:
     ballasted: BallastedNodes | None = None  # ballasted track only
 
     def bearing_damping_matrix(self, damping_N_s_per_m: NDArray | None = None) -> sp.csr_array:
-        """Full-DOF damping of the bearing dampers (default: their own coefficients)."""
+        """Full-DOF damping of the bearing dampers (default: their own coefficients).
+
+        The bearing points carry no other damper, so ``track_damping`` plus this matrix is
+        exact entry by entry (the sum the first version assembled in one go).
+        """
         b = self.bearings.springs
         c = b.damping_N_s_per_m if damping_N_s_per_m is None else damping_N_s_per_m
         return assemble_groups([spring_group(b.dof_i, b.dof_j, c)], self.dofmap.n_dofs)
-
-    @property
-    def damping_discrete(self) -> sp.csr_array:
-        """All discrete and material damping, bearings included (no Rayleigh part).
-
-        The bearing points carry no other damper, so this sum is exact entry by entry.
-        """
-        return sp.csr_array(self.track_damping + self.bearing_damping_matrix())
 
 
 def _bearing_anchors(

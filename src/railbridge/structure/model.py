@@ -18,8 +18,9 @@ from numpy.typing import NDArray
 
 from railbridge.bearing import bearing_elements, reference_frequency
 from railbridge.fem import Dof, energy_fractions, lowest_modes, rayleigh_coefficients
+from railbridge.fem.parts import NodeKind
 from railbridge.params.scenario import Scenario
-from railbridge.structure.build import FullModel, NodeKind, assemble_full_model
+from railbridge.structure.build import FullModel, assemble_full_model
 
 __all__ = ["Structure", "build_structure", "structure_modes"]
 

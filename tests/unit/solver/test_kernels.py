@@ -39,12 +39,12 @@ def test_newmark_history_and_finish_equal_the_numpy_expressions():
         mu.indptr, mu.indices, mu.data, cu.indptr, cu.indices, cu.data, u, v, a, integ.c
     )
     # upper triangles, each entry used twice: the same products summed in another order
-    np.testing.assert_allclose(got, expected, rtol=1e-13, atol=1e-10 * np.abs(expected).max())
+    np.testing.assert_allclose(got, expected, rtol=1e-13, atol=1e-13 * np.abs(expected).max())
     np.testing.assert_allclose(
         integ.history_load(_State(u, v, a)),
         expected,
         rtol=1e-13,
-        atol=1e-10 * np.abs(expected).max(),
+        atol=1e-13 * np.abs(expected).max(),
     )
     u_new = RNG.standard_normal(n)
     u_new[3] = 1e-200  # flushed

@@ -55,7 +55,7 @@ def _run(structure, speed, steps_per_period, *, t_end=None, sprung=False):
     dt = 1.0 / F1 / steps_per_period
     integ = StructuralNewmark(structure.mass, structure.damping, structure.stiffness, dt)
     geometry = track_geometry(structure)
-    geometry.factor_green(integ)
+    geometry.use_integrator(integ)
     t_end = t_end if t_end is not None else L / speed + 2.0 / F1
     kw = (
         dict(

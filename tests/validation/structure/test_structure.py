@@ -10,8 +10,8 @@ import scipy.linalg
 import scipy.sparse.linalg as spla
 
 from railbridge.fem import Dof, energy_fractions, lowest_modes
+from railbridge.fem.parts import NodeKind
 from railbridge.params import default_scenario, scenario_from_dict
-from railbridge.structure.build import NodeKind
 from railbridge.structure.model import build_structure, structure_modes
 
 SIMPLE_BEAM = {

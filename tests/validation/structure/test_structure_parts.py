@@ -8,6 +8,7 @@ import pytest
 
 from railbridge.params import scenario_from_dict
 from railbridge.structure.model import build_structure
+from railbridge.track.builder import RailSupportSpec
 
 _GIRDER = {"track": {"model": "none"}}
 
@@ -56,12 +57,23 @@ def test_bearing_forces_are_the_springs_forces_of_the_full_state(at_350):
 
 
 def test_track_builders_report_their_rail_supports():
-    slab = build_structure(scenario_from_dict({"train": {"n_cars": 1}})).full
-    spec = slab.rail_support
-    assert spec.spacing_m == 0.65 and spec.vertical_stiffness_N_per_m == 60e6
-    ballasted = build_structure(
-        scenario_from_dict({"train": {"n_cars": 1}, "track": {"model": "ballasted"}})
-    ).full
-    assert ballasted.rail_support.spacing_m == 0.6
-    assert ballasted.rail_support.vertical_stiffness_N_per_m == 65e6
+    """Slab track: the fasteners; ballasted: the pads at the sleeper spacing; none: none."""
+    sc = scenario_from_dict({"train": {"n_cars": 1}})
+    t = sc.track
+    assert build_structure(sc).full.rail_support == RailSupportSpec(
+        t.fastener_spacing_m,
+        t.fastener_vertical_stiffness_N_per_m,
+        t.fastener_vertical_damping_N_s_per_m,
+        t.fastener_lateral_stiffness_N_per_m,
+        t.fastener_lateral_damping_N_s_per_m,
+    )
+    sc = scenario_from_dict({"train": {"n_cars": 1}, "track": {"model": "ballasted"}})
+    b = sc.track.ballast
+    assert build_structure(sc).full.rail_support == RailSupportSpec(
+        b.sleeper_spacing_m,
+        b.pad_vertical_stiffness_N_per_m,
+        b.pad_vertical_damping_N_s_per_m,
+        b.pad_lateral_stiffness_N_per_m,
+        b.pad_lateral_damping_N_s_per_m,
+    )
     assert build_structure(scenario_from_dict(_GIRDER)).full.rail_support is None
