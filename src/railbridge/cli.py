@@ -16,7 +16,7 @@ from typing import Any
 import click
 
 from railbridge import __version__
-from railbridge.cli_errors import guard
+from railbridge.cli_errors import RailbridgeGroup, guard
 from railbridge.errors import InputError
 
 __all__ = ["main"]
@@ -118,10 +118,67 @@ _OUT_DIR = click.option(
 )
 
 
-@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+@click.group(
+    name="railbridge", cls=RailbridgeGroup, context_settings={"help_option_names": ["-h", "--help"]}
+)
 @click.version_option(__version__, prog_name="railbridge")
 def main() -> None:
     """railbridge: a high-speed train crossing a railway bridge with damaged bearings."""
+
+
+class _ByteSize(click.ParamType):
+    """A memory size: bytes, or a number with a unit, e.g. ``8GiB``, ``500MB``, ``2e9``."""
+
+    name = "SIZE"
+    _UNITS: typing.ClassVar[dict[str, float]] = {
+        **{"": 1, "b": 1, "kb": 1e3, "mb": 1e6, "gb": 1e9, "tb": 1e12},
+        **{"kib": 2**10, "mib": 2**20, "gib": 2**30, "tib": 2**40},
+    }
+
+    def convert(self, value: Any, param: Any, ctx: Any) -> float:
+        if isinstance(value, float):
+            return value
+        text = str(value).strip().lower().replace(" ", "")
+        number = text.rstrip("kmgtib")
+        unit = text[len(number) :]
+        try:
+            size = float(number) * self._UNITS[unit]
+        except (ValueError, KeyError):
+            self.fail(f"{value!r}: allowed: a size such as 8GiB, 500MB or 2e9 (bytes)", param, ctx)
+        if not (size > 0 and size < float("inf")):
+            self.fail(f"{value!r}: allowed: a finite size > 0", param, ctx)
+        return size
+
+
+_MAX_MEMORY = click.option(
+    "--max-memory",
+    type=_ByteSize(),
+    default=None,
+    help="Refuse a run whose estimated peak memory exceeds SIZE, e.g. 8GiB "
+    "[default: half of this machine's memory].",
+)
+
+#: Runs estimated to take longer than this many steps print their estimate first.
+_LONG_RUN_STEPS = 50_000
+
+
+def _describe_estimate(estimate: Any) -> str:
+    from railbridge.cost import format_bytes
+
+    return (
+        f"{estimate.plan.n_steps:,} steps, ≈ {estimate.n_dofs:,} structural DOFs, peak memory "
+        f"≈ {format_bytes(estimate.memory_bytes)} (estimate)"
+    )
+
+
+def _preflight(sc: Any, source: Path | None, max_memory: float | None) -> Any:
+    """The run's checks and estimate; an error line names the scenario file."""
+    from railbridge.solver.preflight import preflight
+
+    try:
+        return preflight(sc, max_memory_bytes=max_memory)
+    except InputError as exc:
+        raise InputError(f"{source or '<built-in default>'}: {exc}") from None
 
 
 @main.command()
@@ -129,23 +186,27 @@ def main() -> None:
 @click.option(
     "-o",
     "--output",
-    type=click.Path(dir_okay=False, path_type=Path),
+    type=click.Path(path_type=Path),
     default=Path("railbridge-results.nc"),
     show_default=True,
-    help="Result file (NetCDF).",
+    help="Result file (NetCDF): a new path or a regular file that is not the scenario.",
 )
+@_MAX_MEMORY
 @click.option("--quiet", is_flag=True, help="No progress bar.")
 @guard
-def run(scenario: Path | None, output: Path, quiet: bool) -> None:
+def run(scenario: Path | None, output: Path, max_memory: float | None, quiet: bool) -> None:
     """Run the coupled train-track-bridge simulation of SCENARIO (default: built-in case)."""
     from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 
     from railbridge.indicators import indicator_table
+    from railbridge.outputs import atomic_path, check_output_path
     from railbridge.params import load_scenario
     from railbridge.results import write_result
     from railbridge.solver.run import run_scenario
 
+    check_output_path(output, inputs=[scenario], what="result")
     sc = load_scenario(scenario)
+    estimate = _preflight(sc, scenario, max_memory)
     click.echo(
         f"scenario {scenario or '<built-in default>'}: {sc.train.n_cars} x "
         f"{sc.train.model.value} at {sc.train.speed_km_per_h:g} km/h, track "
@@ -153,21 +214,28 @@ def run(scenario: Path | None, output: Path, quiet: bool) -> None:
         + (", ".join(f"#{d.case} {d.rate:.0%}" for d in sc.damage) or "none"),
         err=True,
     )
-    with Progress(
-        TextColumn("[progress.description]{task.description}"),
-        BarColumn(),
-        TextColumn("{task.completed}/{task.total} steps"),
-        TimeRemainingColumn(),
-        disable=quiet,
-        transient=True,
-    ) as bar:
+    if estimate.plan.n_steps > _LONG_RUN_STEPS:
+        click.echo(f"a long run: {_describe_estimate(estimate)}", err=True)
+    # the result's temporary file is opened before the run: a folder that cannot take it
+    # fails now, not after the simulation
+    with (
+        atomic_path(output) as tmp,
+        Progress(
+            TextColumn("[progress.description]{task.description}"),
+            BarColumn(),
+            TextColumn("{task.completed}/{task.total} steps"),
+            TimeRemainingColumn(),
+            disable=quiet,
+            transient=True,
+        ) as bar,
+    ):
         task = bar.add_task("integrating", total=None)
 
         def progress(step: int, total: int) -> None:
             bar.update(task, completed=step, total=total)
 
-        ds = run_scenario(sc, progress=progress)
-    write_result(ds, output)
+        ds = run_scenario(sc, progress=progress, max_memory_bytes=max_memory)
+        write_result(ds, tmp, atomic=False)
     click.echo(indicator_table(ds))
     click.echo(f"wrote {output}")
 
@@ -185,8 +253,9 @@ def run(scenario: Path | None, output: Path, quiet: bool) -> None:
 @guard
 def plot(result: Path, out_dir: Path) -> None:
     """PNG figures (mid-span histories and spectra, wheel-rail forces, carbody) of RESULT."""
+    from railbridge.outputs import prepare_out_dir
     from railbridge.plot.results import plot_result
-    from railbridge.results import read_result
+    from railbridge.results import read_result, schema_problems
 
     if not result.exists():
         raise InputError(f"{result}: result file not found")
@@ -194,6 +263,18 @@ def plot(result: Path, out_dir: Path) -> None:
         ds = read_result(result)
     except (OSError, ValueError) as exc:
         raise InputError(f"{result}: not a railbridge result file ({exc})") from None
+    problems = schema_problems(ds)
+    if "railbridge_version" not in ds.attrs:
+        raise InputError(
+            f"{result}: not a railbridge result file (no railbridge_version attribute; "
+            f"{len(problems)} departures from the result schema, e.g. {problems[0]})"
+        )
+    if problems:
+        more = f" and {len(problems) - 3} more" if len(problems) > 3 else ""
+        raise InputError(
+            f"{result}: the result file breaks the result schema: " + "; ".join(problems[:3]) + more
+        )
+    prepare_out_dir(out_dir)
     for path in plot_result(ds, out_dir):
         click.echo(f"wrote {path}")
 
@@ -218,11 +299,18 @@ def plot(result: Path, out_dir: Path) -> None:
 @guard
 def modes(scenario: Path | None, n_modes: int, output: Path | None) -> None:
     """Natural frequencies and mode descriptions of the track-bridge structure."""
-    from railbridge.outputs import atomic_path
+    from railbridge.outputs import atomic_path, check_output_path
     from railbridge.params import load_scenario, scenario_to_toml
+    from railbridge.solver.preflight import check_structure_size
     from railbridge.structure.model import build_structure, structure_modes
 
+    if output is not None:
+        check_output_path(output, inputs=[scenario], what="modes")
     sc = load_scenario(scenario)
+    try:
+        check_structure_size(sc)
+    except InputError as exc:
+        raise InputError(f"{scenario or '<built-in default>'}: {exc}") from None
     structure = build_structure(sc)
     ds = structure_modes(structure, n_modes)
     click.echo(
@@ -255,12 +343,20 @@ def scenario_default() -> None:
 
 @scenario.command("check")
 @click.argument("path", type=click.Path(path_type=Path))
+@_MAX_MEMORY
 @guard
-def scenario_check(path: Path) -> None:
-    """Validate PATH and print the fully resolved scenario."""
+def scenario_check(path: Path, max_memory: float | None) -> None:
+    """Validate PATH, run every check that needs no simulation, print the resolved scenario.
+
+    The checks are those ``railbridge run`` makes before it builds anything: the schema, the
+    vehicle of the train model, the layout, the time-step limits and the memory estimate.
+    """
     from railbridge.params import load_scenario, scenario_to_toml
 
-    click.echo(scenario_to_toml(load_scenario(path)), nl=False)
+    sc = load_scenario(path)
+    estimate = _preflight(sc, path, max_memory)
+    click.echo(scenario_to_toml(sc), nl=False)
+    click.echo(f"{path}: ok: {_describe_estimate(estimate)}", err=True)
 
 
 @main.group()
@@ -279,14 +375,14 @@ def _register_loop() -> None:
         """Hysteresis loops of each law for damage rates 0-80 % (seed Figs 2 and 6)."""
         from railbridge.bearing.studies.loop import run_loops
         from railbridge.bearing.studies.report import loop_summary
-        from railbridge.outputs import write_csv
+        from railbridge.outputs import prepare_out_dir, write_csv
         from railbridge.plot.bearing import plot_force_vs_displacement, plot_loops
 
         setup = _build_setup(LoopSetup, given)
+        prepare_out_dir(out_dir)  # before any work: a bad folder fails now
         ds = run_loops(setup)
         table = loop_summary(ds)
         _print_table(table)
-        out_dir.mkdir(parents=True, exist_ok=True)
         loops = ds[["displacement", "force"]].to_dataframe().reset_index()
         paths = [
             write_csv(table, out_dir / "bearing_loops_summary.csv"),
@@ -308,10 +404,11 @@ def _register_impact() -> None:
         """Impact on a mass on a damaged rubber bearing: frequency and decay (seed §2.3)."""
         from railbridge.bearing.studies.impact import run_impact
         from railbridge.bearing.studies.report import impact_summary
-        from railbridge.outputs import write_csv
+        from railbridge.outputs import prepare_out_dir, write_csv
         from railbridge.plot.bearing import plot_impact
 
         setup = _build_setup(ImpactSetup, given)
+        prepare_out_dir(out_dir)  # before any work: a bad folder fails now
         ds = run_impact(setup)
         table = impact_summary(ds)
         click.echo(
@@ -319,7 +416,6 @@ def _register_impact() -> None:
             f"m = {setup.mass_kg:g} kg, loss factor at the {setup.reference.value} frequency"
         )
         _print_table(table)
-        out_dir.mkdir(parents=True, exist_ok=True)
         history = ds[["displacement", "velocity"]].to_dataframe().reset_index()
         paths = [
             write_csv(table, out_dir / "bearing_impact_summary.csv"),
@@ -337,28 +433,37 @@ def _register_compare() -> None:
     @click.option(
         "--plot-damage-rate",
         type=float,
-        default=0.4,
-        show_default=True,
-        help="Damage rate shown in the time-history and spectrum figures.",
+        default=None,
+        help="Damage rate shown in the time-history and spectrum figures, one of "
+        "--damage-rates.  [default: the middle one, 0.4]",
     )
     @_OUT_DIR
     @guard
-    def bearing_compare(out_dir: Path, plot_damage_rate: float, **given: Any) -> None:
+    def bearing_compare(out_dir: Path, plot_damage_rate: float | None, **given: Any) -> None:
         """Beam on two bearings under F0 sin(wt): proposed vs linear law (seed §3, Figs 7-10)."""
         from railbridge.bearing.studies.compare import run_compare
         from railbridge.bearing.studies.report import compare_summary
-        from railbridge.outputs import write_csv
+        from railbridge.outputs import prepare_out_dir, write_csv
         from railbridge.plot.bearing import (
+            computed_damage_rate,
             plot_compare_peaks,
             plot_compare_spectra,
             plot_compare_time,
         )
 
         setup = _build_setup(CompareSetup, given)
+        prepare_out_dir(out_dir)  # before any work: a bad folder fails now
+        rates = sorted(setup.damage_rates)
+        try:  # refused before computing: a nearest-rate pick would draw another case
+            plot_rate = computed_damage_rate(
+                rates, rates[len(rates) // 2] if plot_damage_rate is None else plot_damage_rate
+            )
+        except ValueError as exc:
+            message = str(exc).replace("damage_rate", "--plot-damage-rate", 1)
+            raise InputError(f"{message} (--damage-rates)") from None
         ds = run_compare(setup)
         table = compare_summary(ds)
         _print_table(table)
-        out_dir.mkdir(parents=True, exist_ok=True)
         series = ["displacement_B", "acceleration_B", "force_A", "force_C"]
         history = ds[series].to_dataframe().reset_index()
         spectra = ds[[f"{s}_spectrum" for s in series]].to_dataframe().reset_index()
@@ -366,8 +471,8 @@ def _register_compare() -> None:
             write_csv(table, out_dir / "bearing_compare_peaks.csv"),
             write_csv(history, out_dir / "bearing_compare_time.csv"),
             write_csv(spectra, out_dir / "bearing_compare_spectra.csv"),
-            plot_compare_time(ds, out_dir, plot_damage_rate),
-            plot_compare_spectra(ds, out_dir, plot_damage_rate),
+            plot_compare_time(ds, out_dir, plot_rate),
+            plot_compare_spectra(ds, out_dir, plot_rate),
             plot_compare_peaks(ds, out_dir),
         ]
         click.echo("wrote " + ", ".join(str(p) for p in paths))
@@ -418,9 +523,11 @@ def vehicle() -> None:
 @guard
 def vehicle_modes_cmd(name: str, clamp: str, maxwell_as_spring: bool, output: Path | None) -> None:
     """Natural frequencies and mode descriptions of one car on rigid track."""
-    from railbridge.outputs import atomic_path
+    from railbridge.outputs import atomic_path, check_output_path
     from railbridge.vehicle import vehicle_by_name, vehicle_modes
 
+    if output is not None:
+        check_output_path(output, what="modes")
     try:
         car = vehicle_by_name(name)
     except ValueError as exc:

@@ -7,6 +7,7 @@ that neither imports the other).
 from __future__ import annotations
 
 import functools
+import signal
 import sys
 import typing
 from collections.abc import Callable
@@ -16,10 +17,12 @@ import click
 
 from railbridge.errors import InputError, NumericalError
 
-__all__ = ["EXIT_FAILURE", "EXIT_INPUT", "fail", "guard"]
+__all__ = ["EXIT_FAILURE", "EXIT_INPUT", "EXIT_INTERRUPTED", "RailbridgeGroup", "fail", "guard"]
 
 EXIT_INPUT = 2
 EXIT_FAILURE = 1
+#: 128 + SIGINT, what a shell reports for a program stopped by Ctrl-C.
+EXIT_INTERRUPTED = 130
 
 
 def fail(message: str, status: int) -> typing.NoReturn:
@@ -41,3 +44,37 @@ def guard(func: Callable[..., Any]) -> Callable[..., Any]:
             fail(str(exc), EXIT_FAILURE)
 
     return wrapper
+
+
+def _terminate(signum: int, frame: Any) -> None:
+    # SIGTERM (kill, a batch system's time limit) unwinds like Ctrl-C, so that every
+    # temporary output file is removed by its ``finally`` on the way out
+    raise KeyboardInterrupt
+
+
+class RailbridgeGroup(click.Group):
+    """The top-level group: click's own usage errors in the ``railbridge: error:`` form,
+    Ctrl-C and SIGTERM as exit status 130 after cleaning up."""
+
+    def main(self, args: Any = None, prog_name: str | None = None, **extra: Any) -> Any:
+        extra.pop("standalone_mode", None)
+        previous = signal.getsignal(signal.SIGTERM)
+        try:
+            signal.signal(signal.SIGTERM, _terminate)
+        except ValueError:  # not the main thread (a test runner's worker): leave it
+            previous = None
+        try:
+            return super().main(args, prog_name, standalone_mode=False, **extra)
+        except click.exceptions.Exit as exc:  # --help, --version
+            sys.exit(exc.exit_code)
+        except (KeyboardInterrupt, click.exceptions.Abort):
+            click.echo("railbridge: interrupted", err=True)
+            sys.exit(EXIT_INTERRUPTED)
+        except click.UsageError as exc:
+            where = exc.ctx.command_path if exc.ctx is not None else "railbridge"
+            fail(f"{where}: {exc.format_message()} (see {where} --help)", EXIT_INPUT)
+        except click.ClickException as exc:
+            fail(exc.format_message(), exc.exit_code)
+        finally:
+            if previous is not None:
+                signal.signal(signal.SIGTERM, previous)

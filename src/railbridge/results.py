@@ -41,8 +41,10 @@ __all__ = [
     "assemble_result",
     "check_schema",
     "decimate",
+    "interval_mean",
     "make_result",
     "read_result",
+    "schema_problems",
     "write_result",
 ]
 
@@ -179,6 +181,13 @@ def make_result(
 
 def check_schema(ds: xr.Dataset) -> None:
     """Raise ValueError if ``ds`` breaks the contract of DESIGN §5."""
+    problems = schema_problems(ds)
+    if problems:
+        raise ValueError("result schema: " + "; ".join(problems))
+
+
+def schema_problems(ds: xr.Dataset) -> list[str]:
+    """Every way ``ds`` breaks the result contract of DESIGN §5 (empty: it conforms)."""
     problems = []
     for coord in ("time", "span", "car", "wheel"):
         if coord not in ds.coords:
@@ -197,14 +206,21 @@ def check_schema(ds: xr.Dataset) -> None:
     for attr in ("railbridge_version", "scenario", "seed"):
         if attr not in ds.attrs:
             problems.append(f"dataset attr {attr!r} missing")
-    if problems:
-        raise ValueError("result schema: " + "; ".join(problems))
+    return problems
 
 
-def write_result(ds: xr.Dataset, path: str | Path) -> Path:
-    """Write ``ds`` to NetCDF (h5netcdf) atomically: no half-written file on failure."""
+def write_result(ds: xr.Dataset, path: str | Path, *, atomic: bool = True) -> Path:
+    """Write ``ds`` to NetCDF (h5netcdf), checked against the schema.
+
+    ``atomic=True`` writes through :func:`railbridge.outputs.atomic_path` (no half-written
+    file on failure); ``False`` writes ``path`` itself, for a caller that opened the
+    temporary file itself before its run.
+    """
     check_schema(ds)
     path = Path(path)
+    if not atomic:
+        ds.to_netcdf(path, engine="h5netcdf")
+        return path
     with atomic_path(path) as tmp:
         ds.to_netcdf(tmp, engine="h5netcdf")
     return path
@@ -254,6 +270,32 @@ class RunHistory:
         return int(self.carbody_vertical_acceleration.shape[1])
 
 
+def interval_mean(x: NDArray, factor: int) -> NDArray:
+    """Mean of ``x`` over the output interval centred on every ``factor``-th step (axis 0).
+
+    The wheel–rail forces are decimated this way and not by :func:`decimate`: a contact
+    force is ≥ 0 and jumps when a wheel lands after a flight, and a Butterworth filter rings
+    below zero after such a jump (a negative wheel load, ΔP/P > 1). The mean over the
+    interval is the impulse the wheel gave in it divided by its length: never below the
+    smallest force in it, and still an anti-alias filter (a boxcar of the interval's
+    length). The window is symmetric, with half weights on its two end steps when
+    ``factor`` is even; the ends of the record repeat its first and last value.
+    """
+    if factor == 1:
+        return x
+    half = factor // 2
+    weights = np.ones(2 * half + 1)
+    if factor % 2 == 0:
+        weights[[0, -1]] = 0.5
+    weights /= weights.sum()
+    padded = np.concatenate([np.repeat(x[:1], half, axis=0), x, np.repeat(x[-1:], half, axis=0)])
+    picks = np.arange(0, x.shape[0], factor)
+    out = np.zeros((picks.size, *x.shape[1:]))
+    for j, w in enumerate(weights):
+        out += w * padded[picks + j]
+    return out
+
+
 def decimate(x: NDArray, factor: int, dt: float) -> NDArray:
     """Anti-alias low-pass at 0.4 × the output rate along axis 0, then keep every factor-th."""
     if factor == 1:
@@ -282,6 +324,10 @@ def _run_attrs(structure: Any, dt: float, k: int, deck_cut: float) -> dict[str, 
         f"{0.4 / dt_out:g} Hz before decimation to {dt_out:g} s"
         if k > 1
         else "none",
+        "wheel_rail_force_filter": f"mean over each output interval of {dt_out:g} s "
+        "(keeps P >= 0 where a Butterworth filter rings below zero after a landing)"
+        if k > 1
+        else "none",
         "deck_acceleration_filter": f"zero-phase 4th-order Butterworth low-pass at "
         f"{deck_cut:g} Hz (max(30 Hz, 1.5 f1))",
         "carbody_acceleration_location": "above the front bogie centre (rear in *_rear)",
@@ -301,8 +347,10 @@ def assemble_result(
     """The labelled result of a run (module docstring): filter, decimate, derive indicators.
 
     Every history is computed at the integration step and decimated by ``decimation`` after
-    a zero-phase Butterworth low-pass at 0.4 × the output rate; bridge accelerations are
-    low-passed at max(30 Hz, 1.5 f₁) (EN 1990 A2.4.4.2.1). ``structure`` gives the
+    a zero-phase Butterworth low-pass at 0.4 × the output rate, except the wheel–rail
+    forces, which are averaged over each output interval (:func:`interval_mean`: a wheel
+    load stays ≥ 0); bridge accelerations are low-passed at max(30 Hz, 1.5 f₁) (EN 1990
+    A2.4.4.2.1). ``structure`` gives the
     observation layout, the bearing forces and f₁
     (:class:`railbridge.structure.model.Structure`).
     """
@@ -315,8 +363,8 @@ def assemble_result(
     struct_u = history.observed_displacement[:, :n_mid]
     acc_f = lowpass(history.observed_acceleration[:, :n_mid].T, dt, deck_cut).T
     u_out, a_out = decimate(struct_u, k, dt), decimate(acc_f, k, dt)
-    p_out = decimate(history.wheel_vertical_force_N, k, dt)
-    q_out = decimate(history.wheel_lateral_force_N, k, dt)
+    p_out = interval_mean(history.wheel_vertical_force_N, k)
+    q_out = interval_mean(history.wheel_lateral_force_N, k)
     cv_out = decimate(history.carbody_vertical_acceleration, k, dt)
     cl_out = decimate(history.carbody_lateral_acceleration, k, dt)
     p0 = history.static_wheel_load_N

@@ -13,9 +13,11 @@ SRC = Path(__file__).resolve().parents[2] / "src" / "railbridge"
 #: Layer of every top-level module or package of railbridge: a module may import from its
 #: own package, from lower layers, and (layers 1-2) not from another package of its layer.
 LAYERS = {
-    # shared plumbing: version, error types, the CLI error handler, atomic output, scenarios
+    # shared plumbing: version, error types, the CLI error handler, atomic output, scenarios,
+    # the memory guard
     "__init__": 0,
     "errors": 0,
+    "cost": 0,
     "cli_errors": 0,
     "outputs": 0,
     "params": 0,

@@ -11,8 +11,9 @@ so two target ratios ζ₁, ζ₂ at ω₁ < ω₂ fix
 
 (Chopra, *Dynamics of Structures*, 4th ed. 2012, ch. 11). With ζ₁ = ζ₂ = ζ this is
 α = 2ζω₁ω₂/(ω₁ + ω₂), β = 2ζ/(ω₁ + ω₂): modes between ω₁ and ω₂ get slightly less than ζ,
-modes outside more. The bridge default (parameters.md §4) is 2 % on the first two vertical
-modes; :func:`first_modes_of_kind` picks those from a modal solution.
+modes outside more. The bridge default (parameters.md §4) is 2 % on the first vertical mode
+and the second vertical bending order (``structure.model`` picks them; with several spans the
+first order is a band of one mode a span).
 """
 
 from __future__ import annotations

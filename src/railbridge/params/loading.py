@@ -164,7 +164,15 @@ def load_scenario(path: str | Path | None) -> Scenario:
     """
     if path is None:
         return default_scenario()
-    return scenario_from_dict(read_toml(path, "scenario"), source=str(path))
+    data = read_toml(path, "scenario")
+    # A file must say which schema it was written for: an empty file, or a file of another
+    # tool, would otherwise run the built-in default case without a word (issue 12).
+    if "schema_version" not in data:
+        raise InputError(
+            f"{path}: missing key 'schema_version'; allowed: schema_version = 1 as the first "
+            "line (see `railbridge scenario default`)"
+        )
+    return scenario_from_dict(data, source=str(path))
 
 
 def read_toml(path: str | Path, kind: str) -> dict[str, Any]:

@@ -46,7 +46,10 @@ Fraction = Annotated[float, Field(ge=0.0, lt=1.0)]
 class _Record(BaseModel):
     """Base of all scenario tables: frozen, strict, no unknown keys."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True, strict=True)
+    # allow_inf_nan=False: every number of a scenario is finite (issue 12). A NaN or an
+    # infinity would pass every range check (NaN compares false, inf is > 0) and fail deep
+    # inside the solver instead.
+    model_config = ConfigDict(extra="forbid", frozen=True, strict=True, allow_inf_nan=False)
 
 
 class TrainModel(StrEnum):
@@ -271,7 +274,8 @@ class BearingsConfig(_Record):
     reference_frequency_mode: ReferenceFrequencyMode
     reference_frequency_rad_per_s: PositiveFloat | None = None
     damaged_loss_factor: NonNegativeFloat | None = None
-    slope_angle_deg: Annotated[float, Field(gt=0.0, lt=90.0)] | None = None
+    # 45° < α < 90°: the closed form is singular at 45° and gives C < 0 below (docs/bearing.md)
+    slope_angle_deg: Annotated[float, Field(gt=45.0, lt=90.0)] | None = None
     friction_coefficient: Annotated[float, Field(ge=0.0, le=1.0)]
     measured_loop: MeasuredLoops | None = None
 
@@ -279,13 +283,8 @@ class BearingsConfig(_Record):
     def _law_inputs_present(self) -> BearingsConfig:
         if self.law is BearingLaw.SLOPE_ANGLE and self.slope_angle_deg is None:
             raise ValueError(
-                "law = 'slope_angle' needs slope_angle_deg; allowed: 0 < slope_angle_deg < 90, "
-                "not 45 (the closed form is singular there)"
-            )
-        if self.slope_angle_deg is not None and abs(self.slope_angle_deg - 45.0) < 1e-9:
-            raise ValueError(
-                "slope_angle_deg = 45 makes the slope-angle law singular (tan² α − 1 = 0); "
-                "allowed: 0 < slope_angle_deg < 90, not 45"
+                "law = 'slope_angle' needs slope_angle_deg; allowed: 45 < slope_angle_deg < 90 "
+                "(the closed form is singular at 45 and gives negative damping below)"
             )
         if (
             self.reference_frequency_mode is ReferenceFrequencyMode.FIXED

@@ -7,6 +7,8 @@ state is touched and no display is needed.
 
 from __future__ import annotations
 
+import math
+from collections.abc import Iterable
 from pathlib import Path
 
 import numpy as np
@@ -16,6 +18,7 @@ from matplotlib.figure import Figure
 from railbridge.plot.save import save_figure
 
 __all__ = [
+    "computed_damage_rate",
     "plot_compare_peaks",
     "plot_compare_spectra",
     "plot_compare_time",
@@ -97,9 +100,37 @@ def plot_impact(ds: xr.Dataset, out_dir: Path) -> Path:
     return save_figure(fig, out_dir / "bearing_impact.png")
 
 
+def computed_damage_rate(rates: Iterable[float], damage_rate: float) -> float:
+    """The one of the computed damage ``rates`` equal to ``damage_rate`` (to round-off).
+
+    The CLI checks its ``--plot-damage-rate`` with this before computing; the compare figures
+    check their argument with it against ``ds.damage_rate``.
+
+    Raises
+    ------
+    ValueError
+        If ``damage_rate`` is not one of ``rates``; the message lists them. (A nearest-rate
+        pick would silently draw another case than the one asked for.)
+    """
+    rates = [float(mu) for mu in rates]
+    for mu in rates:
+        if math.isclose(mu, damage_rate, rel_tol=1e-9, abs_tol=1e-12):
+            return mu
+    allowed = ", ".join(f"{mu:g}" for mu in rates)
+    raise ValueError(
+        f"damage_rate = {damage_rate:g}; allowed: one of the computed damage rates {allowed}"
+    )
+
+
 def plot_compare_time(ds: xr.Dataset, out_dir: Path, damage_rate: float) -> Path:
-    """Time histories at B and support forces, proposed vs linear (seed Fig 8)."""
-    mu = float(ds.damage_rate.sel(damage_rate=damage_rate, method="nearest"))
+    """Time histories at B and support forces, proposed vs linear (seed Fig 8).
+
+    Raises
+    ------
+    ValueError
+        If ``damage_rate`` is not one of the computed rates (:func:`computed_damage_rate`).
+    """
+    mu = computed_damage_rate(ds.damage_rate.values, damage_rate)
     fig = Figure(figsize=(11, 7), layout="constrained")
     axes = fig.subplots(2, 2).ravel()
     panels = (
@@ -122,8 +153,14 @@ def plot_compare_time(ds: xr.Dataset, out_dir: Path, damage_rate: float) -> Path
 
 
 def plot_compare_spectra(ds: xr.Dataset, out_dir: Path, damage_rate: float) -> Path:
-    """Amplitude spectra, proposed vs linear (seed Fig 9); log scale shows the free vibration."""
-    mu = float(ds.damage_rate.sel(damage_rate=damage_rate, method="nearest"))
+    """Amplitude spectra, proposed vs linear (seed Fig 9); log scale shows the free vibration.
+
+    Raises
+    ------
+    ValueError
+        If ``damage_rate`` is not one of the computed rates (:func:`computed_damage_rate`).
+    """
+    mu = computed_damage_rate(ds.damage_rate.values, damage_rate)
     fig = Figure(figsize=(13, 3.8), layout="constrained")
     axes = fig.subplots(1, 3)
     panels = (

@@ -14,64 +14,24 @@ states its filters in the result's attrs).
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
-from dataclasses import dataclass
 
 import numpy as np
 import xarray as xr
 
-from railbridge.errors import InputError
 from railbridge.irregularity import generate_sample
 from railbridge.irregularity.samples import IrregularitySample
-from railbridge.params.scenario import IrregularitySpectrum, Scenario, TrackModel
+from railbridge.params.scenario import IrregularitySpectrum, Scenario
 from railbridge.results import assemble_result
+from railbridge.solver.preflight import RunPlan, plan_run, preflight
 from railbridge.solver.structural import StructuralNewmark
 from railbridge.solver.track_lines import track_geometry
 from railbridge.solver.trains import TRAIN_MODELS, RunContext
 from railbridge.structure.model import Structure, build_structure
 
-__all__ = ["RunPlan", "plan_run", "run_scenario"]
+__all__ = ["run_scenario"]
 
 _PROGRESS_EVERY = 500
-
-
-@dataclass(frozen=True)
-class RunPlan:
-    """Times and positions of a run."""
-
-    leading_axle_start_m: float
-    end_time_s: float
-    n_steps: int
-    decimate: int
-
-
-def plan_run(scenario: Scenario, structure: Structure, axle_offsets: np.ndarray) -> RunPlan:
-    """Start position, duration and step count; the train starts clear of the FE window."""
-    full = structure.full
-    bridge_start = float(full.geometry.girder_start_m[0])
-    bridge_end = float(full.geometry.girder_end_m[-1])
-    v = scenario.train.speed_m_per_s
-    run = scenario.run
-    start = bridge_start - run.lead_in_length_m
-    if scenario.track.model is not TrackModel.NONE:
-        start = min(start, full.wheel_range_m[0])
-    train_length = -float(np.min(axle_offsets))
-    end = (bridge_end + train_length - start) / v + run.run_out_time_s
-    n_steps = math.ceil(end / run.time_step_s)
-    decimate = max(1, round(run.output_interval_s / run.time_step_s))
-    return RunPlan(start, n_steps * run.time_step_s, n_steps, decimate)
-
-
-def _check_layout(scenario: Scenario) -> None:
-    track = scenario.track
-    if track.model is TrackModel.NONE:
-        return
-    if track.fe_blend_length_m > track.fe_approach_length_m:
-        raise InputError(
-            f"[track] fe_blend_length_m = {track.fe_blend_length_m} exceeds fe_approach_length_m"
-            f" = {track.fe_approach_length_m}; allowed: fe_blend_length_m <= fe_approach_length_m"
-        )
 
 
 def _irregularity(
@@ -97,18 +57,22 @@ def run_scenario(
     progress: Callable[[int, int], None] | None = None,
     *,
     structure: Structure | None = None,
+    max_memory_bytes: float | None = None,
 ) -> xr.Dataset:
     """Run ``scenario`` and return the labelled result (DESIGN §5 schema).
 
     ``progress(step, n_steps)`` is called now and then. ``structure`` may be given to reuse
     one built from the same track, bridge, bearings and damage (for instance one adapted to
     a new speed by :meth:`~railbridge.structure.model.Structure.with_bearing_damping`);
-    by default it is built from ``scenario``.
+    by default it is built from ``scenario``. ``max_memory_bytes`` caps the estimated peak
+    memory (default: :func:`railbridge.cost.memory_limit_bytes`).
 
     Raises
     ------
     InputError
-        For a scenario the solver cannot run (time step too large, bad layout).
+        For a scenario the solver cannot run (:func:`railbridge.solver.preflight.preflight`:
+        unknown vehicle, time step too large, bad layout, too much memory), before anything
+        is built.
     NumericalError
         If the integration produces non-finite values (time, step and cause named).
 
@@ -122,12 +86,12 @@ def run_scenario(
     >>> round(float(ds.max_midspan_vertical_displacement) * 1e3, 1)  # mm
     1.9
     """
-    _check_layout(scenario)
+    preflight(scenario, max_memory_bytes=max_memory_bytes)
     if structure is None:
         structure = build_structure(scenario)
     model = TRAIN_MODELS[scenario.train.model]
     train = model.build(scenario, structure)
-    plan = plan_run(scenario, structure, train.axle_offsets_m)
+    plan = plan_run(scenario, train.axle_offsets_m)
     integrator = StructuralNewmark(
         structure.mass, structure.damping, structure.stiffness, scenario.run.time_step_s
     )

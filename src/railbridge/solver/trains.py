@@ -13,7 +13,6 @@ Adding a train model is one entry here and its kernel.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
@@ -25,7 +24,6 @@ from numpy.typing import NDArray
 
 from railbridge.contact.hertz import TreadKind, hertz_constant
 from railbridge.contact.wheel_rail import WheelRailLaw
-from railbridge.errors import InputError
 from railbridge.fem import Dof
 from railbridge.irregularity.samples import IrregularitySample
 from railbridge.params.scenario import Scenario, TrackModel, TrainModel
@@ -46,11 +44,8 @@ from railbridge.vehicle import (
 )
 from railbridge.vehicle.static import GRAVITY_M_PER_S2
 
-__all__ = ["MAX_OMEGA_DT", "TRAIN_MODELS", "RunContext", "TrainModelEntry", "TrainPart"]
+__all__ = ["TRAIN_MODELS", "RunContext", "TrainModelEntry", "TrainPart"]
 
-#: Largest Ω = ω_max Δt accepted for the explicit subsystems (Zhai's limit is 2; 1 keeps the
-#: period error of the stiffest contact mode below ~2 %).
-MAX_OMEGA_DT = 1.0
 IRREGULARITY_RAMP_M = 10.0
 
 
@@ -147,32 +142,11 @@ def wheel_rail_law(scenario: Scenario, train) -> WheelRailLaw:
     )
 
 
-def check_time_step(
-    dt: float, law: WheelRailLaw, supports: tuple[RailSupport, RailSupport] | None, train
-) -> None:
-    """Refuse a time step above the explicit subsystems' accuracy limit (exit status 2)."""
-    p0 = float(np.mean(train.static_wheel_loads_N))
-    k_hertz = 1.5 * p0 ** (1 / 3) / law.hertz_constant_m_per_N23
-    m_wheel = 0.5 * train.vehicle.wheelset.mass_kg
-    omegas = [math.sqrt(2.0 * k_hertz / (2.0 * m_wheel))]
-    if supports is not None:
-        sup = supports[0]
-        omegas.append(math.sqrt((sup.stiffness_N_per_m + k_hertz) / sup.mass_kg))
-    limit = MAX_OMEGA_DT / max(omegas)
-    if dt > limit:
-        raise InputError(
-            f"[run] time_step_s = {dt:g} s is above the accuracy limit {limit:.3g} s of the "
-            f"explicit wheel-rail/rail-support integration (ω_max = {max(omegas):.0f} rad/s, "
-            f"Ω = ω Δt ≤ {MAX_OMEGA_DT:g}); allowed: time_step_s <= {limit:.3g}"
-        )
-
-
 def _build_full(scenario: Scenario, structure: Structure) -> TrainPart:
     train = train_from_config(scenario.train)
     on_rails = scenario.track.model is not TrackModel.NONE
     supports = rail_supports(scenario, structure) if on_rails else None
-    law = wheel_rail_law(scenario, train)
-    check_time_step(scenario.run.time_step_s, law, supports, train)
+    law = wheel_rail_law(scenario, train)  # its time-step limit: preflight, before the build
     return TrainPart(np.asarray(train.axle_offsets_m).ravel(), train, law, supports)
 
 

@@ -17,7 +17,7 @@ import xarray as xr
 from numpy.typing import NDArray
 
 from railbridge.bearing import bearing_elements, reference_frequency
-from railbridge.fem import Dof, energy_fractions, lowest_modes, rayleigh_coefficients
+from railbridge.fem import Dof, Modes, energy_fractions, lowest_modes, rayleigh_coefficients
 from railbridge.fem.parts import NodeKind
 from railbridge.params.scenario import Scenario
 from railbridge.structure.build import FullModel, assemble_full_model
@@ -25,6 +25,8 @@ from railbridge.structure.build import FullModel, assemble_full_model
 __all__ = ["Structure", "build_structure", "structure_modes"]
 
 _VERTICAL_MODE_FRACTION = 0.5  # girder z-translation share that makes a mode "vertical"
+# f ≥ 1.5 f₁: second vertical order (√3 … 4 f₁ on two supports; N spans spread f₁ by ~5 %)
+_SECOND_ORDER_RATIO = 1.5
 
 
 @dataclass(frozen=True)
@@ -150,19 +152,84 @@ def _midspan_dofs(full: FullModel, f2r: NDArray) -> tuple[NDArray, NDArray]:
     return np.array(mid_v), np.array(mid_l)
 
 
-def _rayleigh_modes(k: sp.csr_array, m: sp.csr_array, girder_z: NDArray) -> tuple[float, float]:
-    """Circular frequencies of the first two vertical girder modes of the whole structure."""
-    modes = lowest_modes(k, m, 16)
+def _rayleigh_pair(
+    modes: Modes, m: sp.csr_array, girder_z: NDArray
+) -> tuple[int | None, int | None]:
+    """Indices of f₁ and f₂ (:func:`_rayleigh_modes`) among ``modes`` (None: not there)."""
     frac = energy_fractions(modes.shapes, m, girder_z)
-    vertical = np.flatnonzero((frac >= _VERTICAL_MODE_FRACTION) & (modes.frequencies_Hz > 0.01))[:2]
-    if vertical.size < 2:
-        raise RuntimeError("fewer than two vertical girder modes among the lowest 16")
-    w1, w2 = modes.angular_frequencies_rad_per_s[vertical]
-    return float(w1), float(w2)
+    f = modes.frequencies_Hz
+    vertical = np.flatnonzero((frac >= _VERTICAL_MODE_FRACTION) & (f > 0.01))
+    if vertical.size == 0:
+        return None, None
+    first = int(vertical[0])
+    second = vertical[f[vertical] >= _SECOND_ORDER_RATIO * f[first]]
+    return first, (int(second[0]) if second.size else None)
+
+
+def _rayleigh_modes(
+    k: sp.csr_array, m: sp.csr_array, girder_z: NDArray, n_spans: int
+) -> tuple[float, float]:
+    """Circular frequencies ω₁ < ω₂ at which the Rayleigh damping gives the bridge its ζ.
+
+    ω₁ is the lowest vertical girder mode of the whole structure (f₁, first vertical order),
+    ω₂ the lowest vertical girder mode at or above 1.5 f₁ (f₂, second vertical order): the
+    frequencies one span is damped at, whatever the number of spans. A mode is vertical if
+    girder u_z carries at least half of its kinetic energy. On its two supports a girder has
+    its second vertical order between √3 f₁ (rigid girder on soft bearings: bounce, then
+    pitch) and 4 f₁ (flexible girder on rigid supports): 3.55 f₁ for the default 31.5 m span
+    with its track, 1.88 f₁ for an 11 m span on the same bearings and piers. N spans coupled
+    through their shared piers and the rails spread the first order into a band of N modes
+    up to +5 % above f₁ (10 spans of 31.5 m, slab track; +16 % for 11 m spans), so 1.5 f₁
+    separates the orders. The second vertical mode would, for N ≥ 2, lie in that band: ζ(ω)
+    would be fixed twice near f₁ and rise to 3.75 % instead of 2 % at f₂ (2 spans, slab
+    track: 5.20 and 5.37 Hz instead of 5.20 and 18.29 Hz).
+
+    For one span the pair is the first two vertical modes, as before, unless the second lies
+    below 1.5 f₁. Below f₂ each span has about five modes (longitudinal, lateral, torsion,
+    pier, first vertical bending), so the lowest 6 N + 10 modes are searched (16 for one
+    span), then two and four times as many if f₂ is not among them.
+
+    Raises
+    ------
+    RuntimeError
+        If f₁ or f₂ is not among the lowest 4 (6 N + 10) modes, or among all modes of a
+        small model: there is no vertical girder mode of the second order to damp at.
+    """
+    n = int(k.shape[0])
+    n_modes = min(6 * n_spans + 10, n)
+    for attempt in range(3):
+        if attempt:
+            n_modes = min(2 * n_modes, n)
+        modes = lowest_modes(k, m, n_modes)
+        first, second = _rayleigh_pair(modes, m, girder_z)
+        if second is not None:
+            w = modes.angular_frequencies_rad_per_s
+            return float(w[first]), float(w[second])
+        if n_modes == n:
+            break
+    f = modes.frequencies_Hz
+    searched = (
+        f"the lowest {n_modes} modes ({f[0]:.3g}–{f[-1]:.3g} Hz) of the {n_spans}-span structure"
+    )
+    vertical = (
+        f"vertical girder mode (≥ {_VERTICAL_MODE_FRACTION:.0%} of its kinetic energy in girder "
+        "u_z)"
+    )
+    if first is None:
+        raise RuntimeError(f"Rayleigh damping: no {vertical} among {searched}")
+    raise RuntimeError(
+        f"Rayleigh damping: the lowest {vertical} is at {f[first]:.4g} Hz, but none is at or "
+        f"above {_SECOND_ORDER_RATIO:g} × {f[first]:.4g} Hz among {searched}"
+    )
 
 
 def build_structure(scenario: Scenario) -> Structure:
-    """Assemble the reduced, damped track–bridge system of ``scenario``."""
+    """Assemble the reduced, damped track–bridge system of ``scenario``.
+
+    The girders and piers get Rayleigh damping α M + β K with ζ = ``bridge.damping_ratio`` at
+    f₁ and f₂, the lowest vertical girder modes of the first and second bending order
+    (:func:`_rayleigh_modes`; for the default span 5.23 and 18.57 Hz).
+    """
     omega = reference_frequency(scenario.bearings, scenario.train)
     elements = bearing_elements(scenario.bearings, scenario.bridge, scenario.damage, omega)
     full = assemble_full_model(scenario.track, scenario.bridge, elements)
@@ -176,8 +243,9 @@ def build_structure(scenario: Scenario) -> Structure:
     partial = Structure(
         full, m, sp.csr_array(m.shape), k, f2r, 0.0, 0.0, (0.0, 0.0), mid_v, mid_l, c_b
     )
-    # Rayleigh damping of the bridge on the first two vertical girder modes of the structure
-    w1, w2 = _rayleigh_modes(k, m, partial.group_dofs(NodeKind.GIRDER, Dof.UZ))
+    # Rayleigh damping of the bridge at its first and second vertical bending orders
+    girder_z = partial.group_dofs(NodeKind.GIRDER, Dof.UZ)
+    w1, w2 = _rayleigh_modes(k, m, girder_z, scenario.bridge.n_spans)
     zeta = scenario.bridge.damping_ratio
     alpha, beta = rayleigh_coefficients(w1, w2, zeta) if zeta > 0.0 else (0.0, 0.0)
     return replace(

@@ -89,6 +89,7 @@ def run_study(
     on_start: Callable[[int, int], None] | None = None,
     on_done: Callable[[str], None] | None = None,
     cases_dir: str | Path | None = None,
+    on_invalid: Callable[[str, str], None] | None = None,
 ) -> StudyReport:
     """Compute the missing cases of ``plan`` into ``out_dir`` and write the study outputs.
 
@@ -104,6 +105,7 @@ def run_study(
         on_start=on_start,
         on_done=on_done,
         cases_dir=cases_dir,
+        on_invalid=on_invalid,
     )
     if len(outcome.failed) == len(plan.unique_hashes):
         return StudyReport(outcome, None, ())

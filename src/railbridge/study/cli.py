@@ -25,6 +25,9 @@ from railbridge.errors import InputError
 
 __all__ = ["study"]
 
+#: Studies with more cases than this say so before planning (planning takes ≈ 1 ms a case).
+_PLANNING_NOTE_CASES = 5_000
+
 
 class _IntList(click.ParamType):
     """Comma-separated integers, e.g. ``1,3,5``."""
@@ -230,13 +233,16 @@ def _execute(
     quiet: bool,
 ) -> None:
     """Plan, (list or) run, combine, write; report failed cases; exit 1 if any failed."""
-    from railbridge.study.execute import case_path, cases_folder
-    from railbridge.study.plan import plan_study
+    from railbridge.study.execute import case_path, cases_folder, check_cached_case
+    from railbridge.study.plan import count_cases, plan_study
 
     if scheduler is not None and no_dask:
         raise InputError("--scheduler and --no-dask exclude each other")
     out_dir = out_dir or Path(f"railbridge-study-{spec.name}")
     folder = cases_folder(out_dir, cases_dir)
+    n_cases = count_cases(spec)
+    if n_cases > _PLANNING_NOTE_CASES:
+        click.echo(f"planning {n_cases:,} cases (≈ 1 ms each)", err=True)
     plan = plan_study(spec, source=source)
     n_unique = len(plan.unique_hashes)
     click.echo(
@@ -246,7 +252,9 @@ def _execute(
     )
     if dry_run:
         for case in plan.cases:
-            done = "done" if case_path(folder, case.hash).exists() else "todo"
+            path = case_path(folder, case.hash)
+            valid = path.exists() and check_cached_case(path, case.hash) is None
+            done = "done" if valid else "todo"
             click.echo(f"{case.index + 1:4d}  {case.hash[:12]}  {done}  {case.label}")
         return
     report = _run_with_progress(plan, out_dir, folder, workers, scheduler, no_dask, quiet)
@@ -300,6 +308,13 @@ def _run_with_progress(
         def on_done(digest: str) -> None:
             progress.update(task, advance=1, description=plan.case_for(digest).label)
 
+        def on_invalid(digest: str, reason: str) -> None:
+            progress.console.print(
+                f"cached case {plan.case_for(digest).label} is bad: {reason}; recomputing it",
+                markup=False,
+                highlight=False,
+            )
+
         return run_study(
             plan,
             out_dir,
@@ -309,4 +324,5 @@ def _run_with_progress(
             on_start=on_start,
             on_done=on_done,
             cases_dir=cases_dir,
+            on_invalid=on_invalid,
         )

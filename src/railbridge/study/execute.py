@@ -2,12 +2,17 @@
 
 Layout of a study folder ``OUT``::
 
-    OUT/cases/<hash>.nc           one finished case (written atomically, trusted on re-run)
+    OUT/cases/<hash>.nc           one finished case (written atomically, checked on re-run)
+    OUT/cases/<hash>.nc.bad       a cached file that failed its check, moved aside
     OUT/cases/<hash>.failed.txt   one failed case: its one-line error (retried on re-run)
-    OUT/study_log.jsonl           one JSON line per case event (cached / computed / failed)
+    OUT/study_log.jsonl           one JSON line per case event (cached / invalid / computed /
+                                  failed)
 
-Only cases without a ``<hash>.nc`` are submitted, so a study that was stopped or crashed
-recomputes only what is missing, and a finished study re-run does nothing but combine.
+Only cases without a valid ``<hash>.nc`` are submitted, so a study that was stopped or
+crashed recomputes only what is missing, and a finished study re-run does nothing but
+combine. A cached file is valid when it opens, conforms to the result schema and carries its
+own hash in ``study_case_hash`` (:func:`check_cached_case`); a truncated file, or another
+case's file under this name, is moved aside and recomputed.
 
 Workers compute and *return* the result; the client writes it. So a remote Dask cluster
 needs no file system shared with the client, and a case is on disk as soon as it is done.
@@ -15,6 +20,7 @@ needs no file system shared with the client, and a case is on disk as soon as it
 
 from __future__ import annotations
 
+import contextlib
 import json
 import logging
 import os
@@ -30,7 +36,7 @@ import xarray as xr
 
 from railbridge import __version__
 from railbridge.errors import InputError
-from railbridge.outputs import atomic_path
+from railbridge.outputs import atomic_path, prepare_out_dir
 from railbridge.params import scenario_from_dict
 from railbridge.results import write_result
 from railbridge.study.plan import StudyPlan, code_fingerprint
@@ -42,6 +48,7 @@ __all__ = [
     "StudyOutcome",
     "case_path",
     "cases_folder",
+    "check_cached_case",
     "compute_case",
     "failed_path",
     "read_log",
@@ -57,7 +64,7 @@ WORKER_ENV: dict[str, str] = {
     "NUMEXPR_NUM_THREADS": "1",
 }
 
-Status = Literal["cached", "computed", "failed"]
+Status = Literal["cached", "invalid", "computed", "failed"]
 
 
 @dataclass(frozen=True)
@@ -104,6 +111,25 @@ def case_path(cases_dir: str | Path, digest: str) -> Path:
 def failed_path(cases_dir: str | Path, digest: str) -> Path:
     """Error file of a failed case in the case folder ``cases_dir``."""
     return Path(cases_dir) / f"{digest}.failed.txt"
+
+
+def check_cached_case(path: str | Path, digest: str) -> str | None:
+    """Why the cached result file ``path`` cannot stand for case ``digest``; None if it can.
+
+    It must open as NetCDF, conform to the result schema
+    (:func:`railbridge.results.check_schema`) and carry ``study_case_hash = digest``.
+    """
+    from railbridge.results import check_schema
+
+    try:
+        with xr.open_dataset(path, engine="h5netcdf") as ds:
+            stored = ds.attrs.get("study_case_hash")
+            if stored != digest:
+                return f"its study_case_hash is {stored!r}, not this case's"
+            check_schema(ds)
+    except Exception as exc:  # any failure to read means: not a usable result
+        return f"unreadable ({_one_line(exc)})"
+    return None
 
 
 def _one_line(exc: BaseException) -> str:
@@ -183,6 +209,10 @@ class _Recorder:
     def cached(self, digest: str) -> None:
         self.outcomes[digest] = CaseOutcome(digest, "cached")
         self._append_log(self.outcomes[digest])
+
+    def invalid(self, digest: str, reason: str) -> None:
+        """Log a cached file that failed its check (it was moved aside; it is recomputed)."""
+        self._append_log(CaseOutcome(digest, "invalid", error=reason))
 
     def finished(self, digest: str, run: CaseRun) -> None:
         ok, payload = run.ok, run.payload
@@ -281,6 +311,7 @@ def run_cases(
     on_start: Callable[[int, int], None] | None = None,
     on_done: Callable[[str], None] | None = None,
     cases_dir: str | Path | None = None,
+    on_invalid: Callable[[str, str], None] | None = None,
 ) -> StudyOutcome:
     """Compute every case of ``plan`` that has no result file in the case folder yet.
 
@@ -299,23 +330,41 @@ def run_cases(
     cases_dir
         Folder of the per-case result files (default ``out_dir/cases``), see
         :func:`cases_folder`.
+    on_invalid
+        Called with (hash, reason) for each cached file that failed
+        :func:`check_cached_case`; the file is moved to ``<hash>.nc.bad`` and recomputed.
     """
     out_dir = Path(out_dir)
     folder = cases_folder(out_dir, cases_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
-    folder.mkdir(parents=True, exist_ok=True)
+    created = [p for p in dict.fromkeys((out_dir, folder)) if not p.exists()]
+    for path in (out_dir, folder):
+        prepare_out_dir(path)
     rec = _Recorder(plan, out_dir, folder, on_done or (lambda _digest: None))
     todo = []
     for digest in plan.unique_hashes:
-        if case_path(folder, digest).exists():
+        path = case_path(folder, digest)
+        reason = check_cached_case(path, digest) if path.exists() else "missing"
+        if reason is None:
             rec.cached(digest)
-        else:
-            todo.append(digest)
+            continue
+        if reason != "missing":
+            bad = path.with_name(path.name + ".bad")
+            os.replace(path, bad)
+            rec.invalid(digest, reason)
+            if on_invalid is not None:
+                on_invalid(digest, f"{reason}; moved to {bad}")
+        todo.append(digest)
     if on_start is not None:
         on_start(len(plan.unique_hashes), len(plan.unique_hashes) - len(todo))
     if todo:
         if use_dask:
-            _run_dask(plan, todo, rec, workers=workers, scheduler=scheduler)
+            try:
+                _run_dask(plan, todo, rec, workers=workers, scheduler=scheduler)
+            except InputError:  # e.g. an unreachable scheduler: leave no empty folders
+                for path in reversed(created):
+                    with contextlib.suppress(OSError):
+                        path.rmdir()  # only if still empty
+                raise
         else:
             _run_serial(plan, todo, rec)
     return StudyOutcome(out_dir=out_dir, outcomes=rec.outcomes)

@@ -13,6 +13,7 @@ from __future__ import annotations
 import functools
 import hashlib
 import itertools
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -25,11 +26,13 @@ from railbridge.params.scenario import Scenario
 from railbridge.study.spec import _DAMAGE_CASE_RE, Scalar, StudySpec
 
 __all__ = [
+    "MAX_STUDY_CASES",
     "Case",
     "StudyPlan",
     "case_hash",
     "code_fingerprint",
     "coordinate_name",
+    "count_cases",
     "plan_study",
     "resolve_case",
 ]
@@ -37,6 +40,11 @@ __all__ = [
 #: Parts of the package that cannot change a result: left out of the code fingerprint so
 #: that editing the study layer, the plots or the CLI does not invalidate finished cases.
 _NOT_COMPUTING = ("study", "plot", "cli.py")
+
+#: Most cases a study may have. Planning resolves and hashes every case (≈ 1 ms each) and a
+#: coupled run costs ≈ 30 s of a core, so 100,000 cases are ≈ 35 core-days already; a larger
+#: grid is refused at once rather than planned for minutes.
+MAX_STUDY_CASES = 100_000
 
 
 @dataclass(frozen=True)
@@ -168,14 +176,28 @@ def resolve_case(base: Scenario, overrides: Mapping[str, Scalar], *, source: str
     return scenario_from_dict(data, source=source)
 
 
+def count_cases(spec: StudySpec) -> int:
+    """Number of cases of ``spec`` (the product of its axes' lengths), without planning."""
+    return math.prod(len(axis[0][1]) for axis in spec.axes())
+
+
 def plan_study(spec: StudySpec, *, source: str = "study") -> StudyPlan:
     """Expand ``spec`` into validated cases (grid over axes, zip within an axis).
 
     Raises
     ------
     InputError
-        The base scenario or any case is invalid (one line naming the case).
+        The base scenario or any case is invalid (one line naming the case), or the study
+        has more than :data:`MAX_STUDY_CASES` cases.
     """
+    n_cases = count_cases(spec)
+    if n_cases > MAX_STUDY_CASES:
+        lengths = " × ".join(str(len(axis[0][1])) for axis in spec.axes())
+        raise InputError(
+            f"{source}: the study has {n_cases:,} cases ({lengths}); allowed: at most "
+            f"{MAX_STUDY_CASES:,} (≈ {MAX_STUDY_CASES * 30 / 86400:.0f} core-days of runs); "
+            "split it into smaller studies"
+        )
     base = load_scenario(spec.base)
     axes = spec.axes()
     cases = []

@@ -25,7 +25,7 @@ def _run(args):
 )
 def test_bad_scenario_exits_2_with_one_line(tmp_path, text, needle):
     path = tmp_path / "bad.toml"
-    path.write_text(text)
+    path.write_text("schema_version = 1\n" + text)
     out = tmp_path / "r.nc"
     result = _run(["run", str(path), "-o", str(out)])
     assert result.exit_code == 2
@@ -38,7 +38,7 @@ def test_bad_scenario_exits_2_with_one_line(tmp_path, text, needle):
 def test_console_script_exit_status(tmp_path):
     """The installed entry point really returns status 2 (not just the click runner)."""
     path = tmp_path / "bad.toml"
-    path.write_text("[train]\nsped_km_per_h = 300\n")
+    path.write_text("schema_version = 1\n[train]\nsped_km_per_h = 300\n")
     proc = subprocess.run(
         [sys.executable, "-m", "railbridge.cli", "run", str(path)],
         capture_output=True,
@@ -61,6 +61,7 @@ def test_scenario_default_prints_valid_toml(tmp_path):
 
 
 TINY_TOML = """
+schema_version = 1
 [train]
 n_cars = 1
 [track]
@@ -102,7 +103,7 @@ def test_run_refuses_a_too_large_time_step(tmp_path):
 
 def test_negative_speed_is_refused(tmp_path):
     path = tmp_path / "v.toml"
-    path.write_text("[train]\nspeed_km_per_h = -10.0\n")
+    path.write_text("schema_version = 1\n[train]\nspeed_km_per_h = -10.0\n")
     result = _run(["run", str(path)])
     assert result.exit_code == 2 and "train.speed_km_per_h" in result.stderr
 

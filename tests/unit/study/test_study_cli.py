@@ -75,7 +75,8 @@ def test_sweep_subcommand_and_bare_file_are_the_same(tmp_path):
     assert "train_speed_km_per_h=300" in a.stdout
 
 
-def test_dry_run_marks_cases_found_in_a_shared_case_folder(tmp_path, monkeypatch):
+def test_dry_run_marks_cases_found_in_a_shared_case_folder(tmp_path, monkeypatch, stamp):
+
     from railbridge.study import plan_study, spd_spec
     from railbridge.study.execute import case_path
 
@@ -83,7 +84,7 @@ def test_dry_run_marks_cases_found_in_a_shared_case_folder(tmp_path, monkeypatch
     shared = tmp_path / "shared"
     shared.mkdir()
     intact = plan_study(spd_spec(cases=(2,), rates=(0.0,))).unique_hashes[0]
-    case_path(shared, intact).write_bytes(b"trusted")
+    stamp(case_path(shared, intact), intact)
     result = _run(
         ["study", "mpd", "--cases", "2,3", "--rates", "0,0.5", "--dry-run", "--cases-dir", "shared"]
     )

@@ -10,7 +10,8 @@ from railbridge.errors import InputError
 from railbridge.fem import Dof
 from railbridge.params import scenario_from_dict
 from railbridge.results import check_schema
-from railbridge.solver.run import plan_run, run_scenario
+from railbridge.solver.preflight import plan_run
+from railbridge.solver.run import run_scenario
 from railbridge.solver.track_lines import track_geometry
 from railbridge.solver.trains import TRAIN_MODELS
 from railbridge.structure.model import build_structure
@@ -69,8 +70,9 @@ def test_crawling_train_gives_the_static_deflection():
             "run": {
                 "lead_in_length_m": 0.5,
                 "run_out_time_s": 0.0,
-                "time_step_s": 5e-3,
-                "output_interval_s": 5e-3,
+                # 10 steps per period of 30 Hz, the highest frequency a result resolves
+                "time_step_s": 3e-3,
+                "output_interval_s": 3e-3,
             },
         }
     )
@@ -132,7 +134,7 @@ def test_bearing_forces_balance_the_wheel_loads_on_the_girder(tiny):
     structure = build_structure(sc)
     part = TRAIN_MODELS[sc.train.model].build(sc, structure)
     offsets, train = part.axle_offsets_m, part.vehicle
-    plan = plan_run(sc, structure, offsets)
+    plan = plan_run(sc, offsets)
     geo = structure.full.geometry
     x = plan.leading_axle_start_m + offsets[:, None] + sc.train.speed_m_per_s * t[None, :]
     x = np.repeat(x, 2, axis=0)  # wheels: axle1.left, axle1.right, ...

@@ -31,11 +31,12 @@ import xarray as xr
 
 from railbridge.bearing.law_objects import LawParameters, bearing_law
 from railbridge.bearing.laws import damaged_stiffness
+from railbridge.cost import check_memory
 from railbridge.fem.newmark import newmark_linear
 from railbridge.fem.planar_beam import uniform_planar_beam
 from railbridge.params.scenario import BearingLaw
 
-__all__ = ["CompareSetup", "DamagedSupport", "run_compare"]
+__all__ = ["CompareSetup", "DamagedSupport", "estimated_bytes", "run_compare"]
 
 
 class DamagedSupport(StrEnum):
@@ -81,11 +82,23 @@ class CompareSetup:
             "output_interval_s",
             "spectrum_max_frequency_Hz",
         ):
-            if not getattr(self, name) > 0.0:
-                raise ValueError(f"{name} = {getattr(self, name)}; allowed: > 0")
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value > 0.0):
+                raise ValueError(f"{name} = {value}; allowed: finite and > 0")
         if not 0.0 < self.load_position_ratio < 1.0:
             raise ValueError(
                 f"load_position_ratio = {self.load_position_ratio}; allowed: 0 < ratio < 1"
+            )
+        if not (math.isfinite(self.loss_factor) and self.loss_factor >= 0.0):
+            raise ValueError(f"loss_factor = {self.loss_factor}; allowed: finite and >= 0")
+        # the slope-angle law C = (1 + K tan α)/(tan² α − 1) is singular at 45°, needs tan α
+        # finite (α < 90°) and gives C < 0 below 45°: a damper that feeds energy in, which a
+        # time integration turns into growth; checked for every law so a bad value never
+        # passes silently
+        if not 45.0 < self.slope_angle_deg < 90.0:
+            raise ValueError(
+                f"slope_angle_deg = {self.slope_angle_deg}; allowed: 45 < angle < 90 (below 45 "
+                "the closed form gives negative damping; 45 is singular)"
             )
         if self.proposed_law is BearingLaw.LINEAR:
             raise ValueError(
@@ -94,9 +107,12 @@ class CompareSetup:
         if any(not 0.0 <= mu < 1.0 for mu in self.damage_rates) or not self.damage_rates:
             raise ValueError(f"damage_rates = {self.damage_rates}; allowed: 0 <= rate < 1")
         if self.n_elements < 2:
-            raise ValueError("n_elements must be >= 2")
+            raise ValueError(f"n_elements = {self.n_elements}; allowed: >= 2")
         if self.output_interval_s < self.time_step_s:
-            raise ValueError("output_interval_s must be >= time_step_s")
+            raise ValueError(
+                f"output_interval_s = {self.output_interval_s}; "
+                f"allowed: >= time_step_s = {self.time_step_s}"
+            )
 
     def with_(self, **changes: object) -> CompareSetup:
         """A copy with some fields changed (validated again)."""
@@ -126,8 +142,57 @@ def _amplitude_spectrum(signal: np.ndarray, dt: float) -> tuple[np.ndarray, np.n
     return np.fft.rfftfreq(n, dt), spec
 
 
-def run_compare(setup: CompareSetup | None = None) -> xr.Dataset:
+def _n_steps(setup: CompareSetup) -> float:
+    """Time steps of ``n_periods`` excitation periods (a float: may be huge before the check)."""
+    return setup.n_periods * 2.0 * math.pi / setup.frequency_rad_per_s / setup.time_step_s
+
+
+def _estimated_parts(setup: CompareSetup) -> tuple[float, float]:
+    """Bytes of the dense matrices and of the time histories (see :func:`estimated_bytes`)."""
+    n_dof = 2.0 * (setup.n_elements + 1)
+    n_batch = 2 * len(setup.damage_rates)
+    n_time = _n_steps(setup) + 1.0
+    return 8.0 * (2 + 5 * n_batch) * n_dof**2, 8.0 * n_time * (n_dof + 14 * n_batch + 3)
+
+
+def estimated_bytes(setup: CompareSetup) -> float:
+    """Bytes of the arrays :func:`run_compare` allocates, before allocating any.
+
+    With n = 2 (n_elements + 1) DOFs, b = 2 n_rates systems (two laws) and N time points:
+    the dense beam K and M and, per system, K, C and the three n × n temporaries of the
+    Newmark effective stiffness and its inverse, (2 + 5 b) n²; the load history N n; the
+    recorded u, u̇, ü of three DOFs, the support forces, spectra and peaks, about 14 b N.
+    """
+    matrices, histories = _estimated_parts(setup)
+    return matrices + histories
+
+
+def _check_size(setup: CompareSetup, max_memory_bytes: float | None) -> None:
+    """Refuse, before allocating, a run that would store more than the memory limit."""
+    matrices, histories = _estimated_parts(setup)
+    check_memory(
+        f"bearing compare (n_elements = {setup.n_elements}, {_n_steps(setup):.3g} time steps "
+        f"of time_step_s = {setup.time_step_s:g} over n_periods = {setup.n_periods:g})",
+        matrices + histories,
+        max_memory_bytes,
+        advice="lower n_elements (dense matrices)"
+        if matrices > histories
+        else "raise time_step_s or lower n_periods (time histories)",
+    )
+
+
+def run_compare(
+    setup: CompareSetup | None = None, *, max_memory_bytes: float | None = None
+) -> xr.Dataset:
     """Solve the beam on two bearings with the proposed and the linear law.
+
+    Parameters
+    ----------
+    setup
+        The comparison's parameters (default: :class:`CompareSetup`).
+    max_memory_bytes
+        Refuse the run if :func:`estimated_bytes` exceeds this (default:
+        :func:`railbridge.cost.memory_limit_bytes`).
 
     Returns
     -------
@@ -136,8 +201,14 @@ def run_compare(setup: CompareSetup | None = None) -> xr.Dataset:
         Time histories ``displacement_B``, ``acceleration_B``, ``force_A``, ``force_C``; their
         amplitude spectra ``*_spectrum``; peak absolute values ``peak_*`` over (law,
         damage_rate). Upward displacement and upward support force on the beam positive.
+
+    Raises
+    ------
+    railbridge.errors.InputError
+        If the run would store more than the memory limit (checked before allocating).
     """
     setup = setup or CompareSetup()
+    _check_size(setup, max_memory_bytes)
     k_beam, m_beam, x_nodes = uniform_planar_beam(
         setup.bending_stiffness_N_m2,
         setup.mass_per_length_kg_per_m,
@@ -163,8 +234,7 @@ def run_compare(setup: CompareSetup | None = None) -> xr.Dataset:
                 c_all[b, dof, dof] += c_s[r, j]
 
     dt = setup.time_step_s
-    t_end = setup.n_periods * 2.0 * math.pi / setup.frequency_rad_per_s
-    n_steps = math.ceil(t_end / dt)
+    n_steps = math.ceil(_n_steps(setup))
     t = dt * np.arange(n_steps + 1)
     load = np.zeros((n_steps + 1, n_dof))
     # downward force at B (z up): the beam deflects downwards, supports push up

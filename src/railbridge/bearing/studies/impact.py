@@ -32,6 +32,7 @@ from numpy.typing import NDArray
 
 from railbridge.bearing.law_objects import LawParameters, bearing_law
 from railbridge.bearing.laws import damaged_stiffness
+from railbridge.cost import check_memory
 from railbridge.fem.newmark import newmark_linear
 from railbridge.params.scenario import BearingLaw
 
@@ -39,6 +40,7 @@ __all__ = [
     "ImpactReference",
     "ImpactSetup",
     "closed_form_sdof",
+    "estimated_bytes",
     "free_vibration_peaks",
     "run_impact",
 ]
@@ -78,14 +80,26 @@ class ImpactSetup:
             "impact_force_N",
             "pulse_duration_s",
         ):
-            if not getattr(self, name) > 0.0:
-                raise ValueError(f"{name} = {getattr(self, name)}; allowed: > 0")
-        if self.loss_factor < 0.0:
-            raise ValueError(f"loss_factor = {self.loss_factor}; allowed: >= 0")
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value > 0.0):
+                raise ValueError(f"{name} = {value}; allowed: finite and > 0")
+        if not (math.isfinite(self.loss_factor) and self.loss_factor >= 0.0):
+            raise ValueError(f"loss_factor = {self.loss_factor}; allowed: finite and >= 0")
+        # the slope-angle law C = (1 + K tan α)/(tan² α − 1) is singular at 45°, needs tan α
+        # finite (α < 90°) and gives C < 0 below 45°: a damper that feeds energy in, which a
+        # time integration turns into growth; checked for every law so a bad value never
+        # passes silently
+        if not 45.0 < self.slope_angle_deg < 90.0:
+            raise ValueError(
+                f"slope_angle_deg = {self.slope_angle_deg}; allowed: 45 < angle < 90 (below 45 "
+                "the closed form gives negative damping; 45 is singular)"
+            )
         if any(not 0.0 <= mu < 1.0 for mu in self.damage_rates) or not self.damage_rates:
             raise ValueError(f"damage_rates = {self.damage_rates}; allowed: 0 <= rate < 1")
-        if self.n_cycles < 4 or self.steps_per_period < 50:
-            raise ValueError("n_cycles must be >= 4 and steps_per_period >= 50")
+        if self.n_cycles < 4:
+            raise ValueError(f"n_cycles = {self.n_cycles}; allowed: >= 4")
+        if self.steps_per_period < 50:
+            raise ValueError(f"steps_per_period = {self.steps_per_period}; allowed: >= 50")
 
     @property
     def intact_stiffness_N_per_m(self) -> float:
@@ -171,8 +185,43 @@ def _measure(time_s: NDArray, u: NDArray, v: NDArray, t_start_s: float, n_use: i
     return np.array([1.0 / period, delta, 1.0 - math.exp(-delta), ratio])
 
 
-def run_impact(setup: ImpactSetup | None = None) -> xr.Dataset:
+def _time_grid(setup: ImpactSetup) -> tuple[float, float]:
+    """Time step and number of steps (a float, possibly huge) of the impact simulation.
+
+    Δt resolves the stiffest case's period with ``steps_per_period`` steps and the pulse with
+    20; the run covers the pulse and ``n_cycles`` periods of the softest case.
+    """
+    k = damaged_stiffness(setup.intact_stiffness_N_per_m, np.asarray(setup.damage_rates))
+    omega_max = math.sqrt(float(np.max(k)) / setup.mass_kg)
+    omega_min = math.sqrt(float(np.min(k)) / setup.mass_kg)
+    dt = 2.0 * math.pi / omega_max / setup.steps_per_period
+    dt = min(dt, setup.pulse_duration_s / 20.0)  # resolve the pulse too
+    t_end = setup.pulse_duration_s + setup.n_cycles * 2.0 * math.pi / omega_min
+    return dt, t_end / dt
+
+
+def estimated_bytes(setup: ImpactSetup) -> float:
+    """Bytes of the arrays :func:`run_impact` allocates, from its time grid.
+
+    Per time point: the Newmark displacement, velocity and acceleration of every damage rate
+    (3 × n_rates float64), plus the time, the pulse and their temporaries (about 5 more).
+    """
+    _, n_steps = _time_grid(setup)
+    return 8.0 * (n_steps + 1.0) * (3 * len(setup.damage_rates) + 5)
+
+
+def run_impact(
+    setup: ImpactSetup | None = None, *, max_memory_bytes: float | None = None
+) -> xr.Dataset:
     """Simulate the impact test for every damage rate and measure the free vibration.
+
+    Parameters
+    ----------
+    setup
+        The test's parameters (default: :class:`ImpactSetup`).
+    max_memory_bytes
+        Refuse the run if :func:`estimated_bytes` exceeds this (default:
+        :func:`railbridge.cost.memory_limit_bytes`).
 
     Returns
     -------
@@ -180,16 +229,25 @@ def run_impact(setup: ImpactSetup | None = None) -> xr.Dataset:
         Dimension ``damage_rate``; time histories ``displacement`` / ``velocity`` over
         (damage_rate, time); closed-form and simulated ``*_frequency_Hz``, ``*_log_decrement``,
         ``*_attenuation_rate``, plus ``simulated_amplitude_ratio`` (successive peaks).
+
+    Raises
+    ------
+    railbridge.errors.InputError
+        If the histories would store more than the memory limit (checked before allocating).
     """
     setup = setup or ImpactSetup()
+    dt, n_steps_float = _time_grid(setup)
+    check_memory(
+        f"bearing impact ({n_steps_float:.3g} time steps of {dt:.3g} s × "
+        f"{len(setup.damage_rates)} damage rates; steps_per_period = {setup.steps_per_period}, "
+        f"n_cycles = {setup.n_cycles})",
+        estimated_bytes(setup),
+        max_memory_bytes,
+        advice="lower steps_per_period, n_cycles or the largest damage rate",
+    )
     k, c = _stiffness_damping(setup)
     closed = closed_form_sdof(setup.mass_kg, k, c)
-    omega_max = math.sqrt(float(np.max(k)) / setup.mass_kg)
-    omega_min = math.sqrt(float(np.min(k)) / setup.mass_kg)
-    dt = 2.0 * math.pi / omega_max / setup.steps_per_period
-    dt = min(dt, setup.pulse_duration_s / 20.0)  # resolve the pulse too
-    t_end = setup.pulse_duration_s + setup.n_cycles * 2.0 * math.pi / omega_min
-    n_steps = math.ceil(t_end / dt)
+    n_steps = math.ceil(n_steps_float)
     t = dt * np.arange(n_steps + 1)
     pulse = np.where(
         t <= setup.pulse_duration_s,

@@ -19,11 +19,13 @@ import xarray as xr
 
 from railbridge.bearing.law_objects import LawParameters, bearing_law
 from railbridge.bearing.laws import damaged_stiffness, dissipated_energy, harmonic_loop, loop_area
+from railbridge.cost import check_memory
 from railbridge.params.scenario import BearingLaw
 
-__all__ = ["LoopSetup", "run_loops"]
+__all__ = ["LoopSetup", "estimated_bytes", "run_loops"]
 
 DEFAULT_REFERENCE_FREQUENCY_RAD_PER_S = 2.0 * math.pi * (350.0 / 3.6) / 24.775
+_MIN_POINTS = 8  # samples per cycle below which harmonic_loop refuses to draw a loop
 
 
 @dataclass(frozen=True)
@@ -41,10 +43,13 @@ class LoopSetup:
 
     def __post_init__(self) -> None:
         for name in ("intact_stiffness_N_per_m", "frequency_rad_per_s", "amplitude_m"):
-            if not getattr(self, name) > 0.0:
-                raise ValueError(f"{name} = {getattr(self, name)}; allowed: > 0")
-        if self.loss_factor < 0.0:
-            raise ValueError(f"loss_factor = {self.loss_factor}; allowed: >= 0")
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value > 0.0):
+                raise ValueError(f"{name} = {value}; allowed: finite and > 0")
+        if not (math.isfinite(self.loss_factor) and self.loss_factor >= 0.0):
+            raise ValueError(f"loss_factor = {self.loss_factor}; allowed: finite and >= 0")
+        # the slope-angle law C = (1 + K tan α)/(tan² α − 1) needs tan α finite (α < 90°)
+        # and tan² α ≠ 1 (α ≠ 45°); NaN fails the comparison
         if not 0.0 < self.slope_angle_deg < 90.0 or abs(self.slope_angle_deg - 45.0) < 1e-9:
             raise ValueError(
                 f"slope_angle_deg = {self.slope_angle_deg}; allowed: 0 < angle < 90, not 45"
@@ -53,6 +58,8 @@ class LoopSetup:
             raise ValueError(f"damage_rates = {self.damage_rates}; allowed: 0 <= rate < 1")
         if not self.laws:
             raise ValueError("laws must name at least one law")
+        if self.n_points < _MIN_POINTS:  # what harmonic_loop needs to resolve a loop
+            raise ValueError(f"n_points = {self.n_points}; allowed: >= {_MIN_POINTS}")
 
     def with_(self, **changes: object) -> LoopSetup:
         """A copy with some fields changed (validated again)."""
@@ -64,8 +71,29 @@ def _damping(setup: LoopSetup, law: BearingLaw, k_d: np.ndarray) -> np.ndarray:
     return bearing_law(law).damping(k_d, parameters)
 
 
-def run_loops(setup: LoopSetup | None = None) -> xr.Dataset:
+def estimated_bytes(setup: LoopSetup) -> float:
+    """Bytes of the arrays :func:`run_loops` allocates: the loops and one loop's work space.
+
+    ``displacement`` and ``force`` hold n_laws × n_rates × n_points float64 each; the phase
+    coordinate and the temporaries of one :func:`harmonic_loop` call (phase, d, ḋ, K d, C ḋ,
+    F, the trapezoid) add about 10 × n_points. The per-(law, rate) scalars are negligible.
+    """
+    n_loops = len(setup.laws) * len(setup.damage_rates)
+    return 8.0 * float(setup.n_points) * (2 * n_loops + 10)
+
+
+def run_loops(
+    setup: LoopSetup | None = None, *, max_memory_bytes: float | None = None
+) -> xr.Dataset:
     """Loops of every law at every damage rate.
+
+    Parameters
+    ----------
+    setup
+        The study's parameters (default: :class:`LoopSetup`).
+    max_memory_bytes
+        Refuse the study if :func:`estimated_bytes` exceeds this (default:
+        :func:`railbridge.cost.memory_limit_bytes`).
 
     Returns
     -------
@@ -73,8 +101,20 @@ def run_loops(setup: LoopSetup | None = None) -> xr.Dataset:
         Dimensions ``law``, ``damage_rate``, ``phase``; ``displacement`` and ``force`` over
         the cycle; ``stiffness``, ``damping``, ``loop_area`` (quadrature of ∮F dd),
         ``loop_area_closed_form`` (π C ω d_m²) and ``equivalent_loss_factor`` (C ω / K_d).
+
+    Raises
+    ------
+    railbridge.errors.InputError
+        If the loops would store more than the memory limit (checked before allocating).
     """
     setup = setup or LoopSetup()
+    check_memory(
+        f"bearing loop ({len(setup.laws)} laws × {len(setup.damage_rates)} damage rates × "
+        f"n_points = {setup.n_points})",
+        estimated_bytes(setup),
+        max_memory_bytes,
+        advice="lower n_points",
+    )
     mu = np.asarray(setup.damage_rates)
     k_d = damaged_stiffness(setup.intact_stiffness_N_per_m, mu)
     n_law, n_mu = len(setup.laws), mu.size
