@@ -191,10 +191,23 @@ def _preflight(sc: Any, source: Path | None, max_memory: float | None) -> Any:
     show_default=True,
     help="Result file (NetCDF): a new path or a regular file that is not the scenario.",
 )
+@click.option(
+    "--from",
+    "from_result",
+    type=click.Path(dir_okay=False, path_type=Path),
+    default=None,
+    help="Re-run the case a result file stores (instead of SCENARIO).",
+)
 @_MAX_MEMORY
 @click.option("--quiet", is_flag=True, help="No progress bar.")
 @guard
-def run(scenario: Path | None, output: Path, max_memory: float | None, quiet: bool) -> None:
+def run(
+    scenario: Path | None,
+    output: Path,
+    from_result: Path | None,
+    max_memory: float | None,
+    quiet: bool,
+) -> None:
     """Run the coupled train-track-bridge simulation of SCENARIO (default: built-in case)."""
     from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 
@@ -204,8 +217,11 @@ def run(scenario: Path | None, output: Path, max_memory: float | None, quiet: bo
     from railbridge.results import write_result
     from railbridge.solver.run import run_scenario
 
-    check_output_path(output, inputs=[scenario], what="result")
-    sc = load_scenario(scenario)
+    if from_result is not None and scenario is not None:
+        raise InputError("give SCENARIO or --from RESULT, not both")
+    check_output_path(output, inputs=[scenario, from_result], what="result")
+    sc = _stored_scenario(from_result) if from_result is not None else load_scenario(scenario)
+    scenario = scenario or from_result
     estimate = _preflight(sc, scenario, max_memory)
     click.echo(
         f"scenario {scenario or '<built-in default>'}: {sc.train.n_cars} x "
@@ -339,6 +355,39 @@ def scenario_default() -> None:
     from railbridge.params import default_scenario_text
 
     click.echo(default_scenario_text(), nl=False)
+
+
+def _stored_scenario(result: Path) -> Any:
+    """The resolved scenario a result file stores (its ``scenario`` attribute)."""
+    import tomllib
+
+    from railbridge.params import scenario_from_dict
+    from railbridge.results import read_result
+
+    if not result.is_file():
+        raise InputError(f"{result}: result file not found")
+    try:
+        ds = read_result(result)
+    except (OSError, ValueError) as exc:
+        raise InputError(f"{result}: not a railbridge result file ({exc})") from None
+    text = ds.attrs.get("scenario")
+    if not isinstance(text, str):
+        raise InputError(f"{result}: no stored scenario (attribute 'scenario' missing)")
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise InputError(f"{result}: its stored scenario is not valid TOML ({exc})") from None
+    return scenario_from_dict(data, source=f"{result} (stored scenario)")
+
+
+@scenario.command("from")
+@click.argument("result", type=click.Path(dir_okay=False, path_type=Path))
+@guard
+def scenario_from(result: Path) -> None:
+    """Print the resolved scenario stored in RESULT (a result file re-runs its case)."""
+    from railbridge.params import scenario_to_toml
+
+    click.echo(scenario_to_toml(_stored_scenario(result)), nl=False)
 
 
 @scenario.command("check")
@@ -494,12 +543,67 @@ _register_study()
 
 @main.group()
 def vehicle() -> None:
-    """Vehicles of the library: natural frequencies on rigid track."""
+    """Vehicles: the library, vehicle files, natural frequencies on rigid track."""
+
+
+def _vehicle_object(ref: str) -> Any:
+    """A library name or a vehicle file (a path) as its vehicle object; bad input → one line."""
+    from railbridge.params.loading import _is_path
+    from railbridge.params.vehicle_file import load_vehicle_file
+    from railbridge.vehicle.catalog import resolve_vehicle
+    from railbridge.vehicle.files import check_definition, vehicle_from_spec
+
+    if _is_path(ref):
+        if not Path(ref).is_file():
+            raise InputError(f"{ref}: vehicle file not found")
+        spec = load_vehicle_file(ref)
+        check_definition(spec.model_dump(mode="json"), source=ref)
+        return vehicle_from_spec(spec)
+    try:
+        return resolve_vehicle(ref)
+    except ValueError as exc:
+        raise InputError(f"vehicle {ref!r}: {exc}") from None
+
+
+@vehicle.command("list")
+def vehicle_list() -> None:
+    """The library's vehicles: name, kind and description."""
+    from railbridge.vehicle.catalog import LIBRARY_NAMES, resolve_vehicle
+
+    for name, kind in LIBRARY_NAMES.items():
+        obj = resolve_vehicle(name)
+        text = getattr(obj, "description", "") or (
+            f"{len(obj.axle_loads_N)} axles" if kind == "moving_force" else ""
+        )
+        click.echo(f"{name:32s} {kind:13s} {text}")
+
+
+@vehicle.command("show")
+@click.argument("name")
+@guard
+def vehicle_show(name: str) -> None:
+    """Print library vehicle NAME as a vehicle file, commented with its sources.
+
+    \b
+    railbridge vehicle show seed_crh380b > my_car.toml   # edit, then in the scenario:
+    [train] vehicle = "my_car.toml"
+    """
+    from railbridge.vehicle.catalog import vehicle_show_text
+
+    try:
+        click.echo(vehicle_show_text(name), nl=False)
+    except ValueError as exc:
+        raise InputError(f"vehicle {name!r}: {exc}") from None
 
 
 @vehicle.command("modes")
+@click.argument("vehicle_ref", metavar="[NAME|FILE]", required=False)
 @click.option(
-    "--vehicle", "name", default="seed_crh380b", show_default=True, help="Library vehicle name."
+    "--vehicle",
+    "name",
+    default="seed_crh380b",
+    show_default=True,
+    help="Library vehicle name or vehicle file (the argument, if given, wins).",
 )
 @click.option(
     "--clamp",
@@ -521,19 +625,23 @@ def vehicle() -> None:
     help="Also write the modes (frequencies, shapes) to this NetCDF file.",
 )
 @guard
-def vehicle_modes_cmd(name: str, clamp: str, maxwell_as_spring: bool, output: Path | None) -> None:
+def vehicle_modes_cmd(
+    vehicle_ref: str | None, name: str, clamp: str, maxwell_as_spring: bool, output: Path | None
+) -> None:
     """Natural frequencies and mode descriptions of one car on rigid track."""
     from railbridge.outputs import atomic_path, check_output_path
-    from railbridge.vehicle import vehicle_by_name, vehicle_modes
+    from railbridge.vehicle import Vehicle, vehicle_modes
 
+    ref = vehicle_ref or name
     if output is not None:
-        check_output_path(output, what="modes")
-    try:
-        car = vehicle_by_name(name)
-    except ValueError as exc:
-        raise InputError(f"--vehicle: {exc}") from None
+        check_output_path(output, inputs=[ref], what="modes")
+    car = _vehicle_object(ref)
+    if not isinstance(car, Vehicle):
+        raise InputError(f"vehicle {ref!r} is not a full vehicle; allowed: kind = 'full'")
     ds = vehicle_modes(car, clamp=clamp, maxwell_as_spring=maxwell_as_spring)
-    click.echo(f"{name}: {ds.attrs['clamp']} held, Maxwell elements {ds.attrs['maxwell_elements']}")
+    click.echo(
+        f"{car.name}: {ds.attrs['clamp']} held, Maxwell elements {ds.attrs['maxwell_elements']}"
+    )
     for mode, freq, text in zip(
         ds.mode.values, ds.frequency_Hz.values, ds.description.values, strict=True
     ):

@@ -121,7 +121,42 @@ def _error_line(source: str, exc: ValidationError, data: Mapping[str, Any]) -> s
     return f"{source}: {key} = {shown}: allowed: {allowed}"
 
 
-def scenario_from_dict(data: Mapping[str, Any], *, source: str = "<dict>") -> Scenario:
+def _is_path(value: str) -> bool:
+    return value.endswith(".toml") or "/" in value or "\\" in value
+
+
+def _resolve_vehicle(merged: dict[str, Any], source: str, base_dir: Path | None) -> None:
+    """Replace a vehicle file path in ``[train] vehicle`` by its validated definition.
+
+    The resolved scenario then holds the vehicle itself, so a result file alone can re-run
+    its case and a study's case hash covers the vehicle's content, not its file name.
+    """
+    from railbridge.params.vehicle_file import load_vehicle_file, vehicle_spec_from_dict
+
+    train = merged.get("train")
+    if not isinstance(train, Mapping) or "vehicle" not in train:
+        return
+    vehicle = train["vehicle"]
+    if isinstance(vehicle, str) and _is_path(vehicle):
+        path = Path(vehicle)
+        if not path.is_absolute():
+            path = (base_dir or Path.cwd()) / path
+        if not path.is_file():
+            raise InputError(
+                f"{source}: train.vehicle = {vehicle!r}: vehicle file {path} not found; allowed: "
+                "a library name (railbridge vehicle list) or a vehicle TOML file"
+            )
+        spec = load_vehicle_file(path)
+    elif isinstance(vehicle, Mapping):
+        spec = vehicle_spec_from_dict(dict(vehicle), source=f"{source} [train.vehicle]")
+    else:
+        return
+    merged["train"] = {**train, "vehicle": spec.model_dump(mode="json")}
+
+
+def scenario_from_dict(
+    data: Mapping[str, Any], *, source: str = "<dict>", base_dir: str | Path | None = None
+) -> Scenario:
     """Merge ``data`` over the built-in default and validate it.
 
     Parameters
@@ -130,6 +165,9 @@ def scenario_from_dict(data: Mapping[str, Any], *, source: str = "<dict>") -> Sc
         A (possibly partial) scenario as nested dicts, as read from TOML.
     source
         Name of where ``data`` came from, used in error messages.
+    base_dir
+        Folder that a relative vehicle file path is relative to (the scenario file's; by
+        default the working directory).
 
     Raises
     ------
@@ -137,6 +175,7 @@ def scenario_from_dict(data: Mapping[str, Any], *, source: str = "<dict>") -> Sc
         One line naming the source, the key, the value and what is allowed.
     """
     merged = _deep_merge(_default_dict(), data)
+    _resolve_vehicle(merged, source, Path(base_dir) if base_dir is not None else None)
     try:
         # JSON mode: strict types, but TOML strings are accepted for enums and arrays for tuples.
         return Scenario.model_validate_json(json.dumps(merged))
@@ -172,7 +211,7 @@ def load_scenario(path: str | Path | None) -> Scenario:
             f"{path}: missing key 'schema_version'; allowed: schema_version = 1 as the first "
             "line (see `railbridge scenario default`)"
         )
-    return scenario_from_dict(data, source=str(path))
+    return scenario_from_dict(data, source=str(path), base_dir=Path(path).parent)
 
 
 def read_toml(path: str | Path, kind: str) -> dict[str, Any]:

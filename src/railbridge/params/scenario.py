@@ -16,7 +16,10 @@ from __future__ import annotations
 from enum import StrEnum
 from typing import Annotated, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import Field, model_validator
+
+from railbridge.params.base import Fraction, NonNegativeFloat, PoissonRatio, PositiveFloat, _Record
+from railbridge.params.vehicle_file import VehicleSpec
 
 __all__ = [
     "BallastConfig",
@@ -34,22 +37,6 @@ __all__ = [
     "TrainConfig",
     "TrainModel",
 ]
-
-# Shorthands for constrained numbers: they make the allowed range part of the type, so the
-# validation error can say what is allowed.
-PositiveFloat = Annotated[float, Field(gt=0.0)]
-NonNegativeFloat = Annotated[float, Field(ge=0.0)]
-PoissonRatio = Annotated[float, Field(ge=0.0, lt=0.5)]
-Fraction = Annotated[float, Field(ge=0.0, lt=1.0)]
-
-
-class _Record(BaseModel):
-    """Base of all scenario tables: frozen, strict, no unknown keys."""
-
-    # allow_inf_nan=False: every number of a scenario is finite (issue 12). A NaN or an
-    # infinity would pass every range check (NaN compares false, inf is > 0) and fail deep
-    # inside the solver instead.
-    model_config = ConfigDict(extra="forbid", frozen=True, strict=True, allow_inf_nan=False)
 
 
 class TrainModel(StrEnum):
@@ -115,7 +102,8 @@ class TrainConfig(_Record):
     """``[train]``: vehicle model, formation and speed."""
 
     model: TrainModel
-    vehicle: Annotated[str, Field(min_length=1)]
+    # a library name, or (resolved from a file path by the loader) the definition inline
+    vehicle: Annotated[str, Field(min_length=1)] | VehicleSpec
     n_cars: Annotated[int, Field(ge=1, le=64)]
     speed_km_per_h: Annotated[float, Field(gt=0.0, le=600.0)]
     car_length_m: PositiveFloat

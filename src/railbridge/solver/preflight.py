@@ -34,15 +34,8 @@ from railbridge.params.scenario import Scenario, TrackModel, TrainModel
 from railbridge.solver.reduced_track import RailSupport, boef_support
 from railbridge.track.builder import DeckLine, fe_extent
 from railbridge.track.rail import rail_by_name
-from railbridge.vehicle import (
-    MOVING_FORCE_NAMES,
-    SPRUNG_MASS_NAMES,
-    VEHICLE_NAMES,
-    moving_force_train_by_name,
-    moving_forces_from_train,
-    sprung_mass_by_name,
-    train_from_config,
-)
+from railbridge.vehicle import moving_forces_from_train, train_from_config
+from railbridge.vehicle.catalog import LIBRARY_NAMES, resolve_vehicle, vehicle_kind
 
 __all__ = [
     "MAX_OMEGA_DT",
@@ -133,19 +126,44 @@ def plan_run(scenario: Scenario, axle_offsets_m: NDArray) -> RunPlan:
     return RunPlan(start, n_steps * run.time_step_s, n_steps, decimate)
 
 
+#: The vehicle kinds each train model runs (a moving-force run takes a full vehicle's static
+#: axle loads too).
+_MODEL_KINDS = {
+    TrainModel.FULL: ("full",),
+    TrainModel.MOVING_FORCE: ("moving_force", "full"),
+    TrainModel.SPRUNG_MASS: ("sprung_mass",),
+}
+
+
 def check_vehicle(scenario: Scenario) -> None:
-    """Refuse a vehicle name the train model does not know (one line, exit status 2)."""
+    """Refuse a vehicle the train model cannot run (one line, exit status 2).
+
+    A library name must exist and a definition's ``kind`` must suit ``train.model``; the
+    vehicle object is built once, so that its cross-field checks (a wheelset CoG at the
+    wheel radius, bogies that do not overlap, …) are made here and not in the run.
+    """
     cfg = scenario.train
-    allowed = {
-        TrainModel.FULL: VEHICLE_NAMES,
-        TrainModel.MOVING_FORCE: MOVING_FORCE_NAMES + VEHICLE_NAMES,
-        TrainModel.SPRUNG_MASS: SPRUNG_MASS_NAMES,
-    }[cfg.model]
-    if cfg.vehicle not in allowed:
+    kinds = _MODEL_KINDS[cfg.model]
+    kind = vehicle_kind(cfg.vehicle)
+    if isinstance(cfg.vehicle, str):
+        if kind not in kinds:
+            allowed = [n for n, k in LIBRARY_NAMES.items() if k in kinds]
+            raise InputError(
+                f"[train] vehicle = {cfg.vehicle!r} is not a vehicle of train.model = "
+                f"{cfg.model.value!r}; allowed: {', '.join(allowed)}, or a vehicle file"
+            )
+    elif kind not in kinds:
         raise InputError(
-            f"[train] vehicle = {cfg.vehicle!r} is not a vehicle of train.model = "
-            f"{cfg.model.value!r}; allowed: {', '.join(allowed)}"
+            f"[train] vehicle {cfg.vehicle.name!r} has kind = {kind!r}, which train.model = "
+            f"{cfg.model.value!r} cannot run; allowed: kind = {' or '.join(map(repr, kinds))}"
         )
+    name = cfg.vehicle if isinstance(cfg.vehicle, str) else cfg.vehicle.name
+    try:
+        resolve_vehicle(cfg.vehicle)
+        if kind == "full":
+            train_from_config(cfg)  # the car length must exceed the car's axle span
+    except ValueError as exc:
+        raise InputError(f"[train] vehicle {name!r}: {exc}") from None
 
 
 def axle_offsets(scenario: Scenario) -> NDArray:
@@ -153,8 +171,8 @@ def axle_offsets(scenario: Scenario) -> NDArray:
     cfg = scenario.train
     if cfg.model is TrainModel.SPRUNG_MASS:
         return -cfg.car_length_m * np.arange(cfg.n_cars)
-    if cfg.model is TrainModel.MOVING_FORCE and cfg.vehicle in MOVING_FORCE_NAMES:
-        return np.asarray(moving_force_train_by_name(cfg.vehicle).axle_offsets_m, dtype=float)
+    if vehicle_kind(cfg.vehicle) == "moving_force":
+        return np.asarray(resolve_vehicle(cfg.vehicle).axle_offsets_m, dtype=float)
     train = train_from_config(cfg)
     if cfg.model is TrainModel.MOVING_FORCE:
         return np.asarray(moving_forces_from_train(train).axle_offsets_m, dtype=float)
@@ -247,7 +265,7 @@ def check_simple_time_step(scenario: Scenario) -> None:
         )
     claims = {"deck acceleration": max(DECK_ACCELERATION_MIN_HZ, 1.5 * _first_bending_Hz(scenario))}
     if scenario.train.model is TrainModel.SPRUNG_MASS:
-        sm = sprung_mass_by_name(scenario.train.vehicle)
+        sm = resolve_vehicle(scenario.train.vehicle)
         claims["sprung mass"] = math.sqrt(sm.stiffness_N_per_m / sm.sprung_mass_kg) / (2 * math.pi)
     what, f_max = max(claims.items(), key=lambda item: item[1])
     limit = 1.0 / (MIN_STEPS_PER_PERIOD * f_max)

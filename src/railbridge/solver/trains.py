@@ -35,13 +35,8 @@ from railbridge.solver.structural import StructuralNewmark
 from railbridge.solver.track_lines import TrackGeometry
 from railbridge.structure.model import Structure
 from railbridge.track.rail import rail_by_name
-from railbridge.vehicle import (
-    MOVING_FORCE_NAMES,
-    moving_force_train_by_name,
-    moving_forces_from_train,
-    sprung_mass_by_name,
-    train_from_config,
-)
+from railbridge.vehicle import moving_forces_from_train, train_from_config
+from railbridge.vehicle.catalog import resolve_vehicle, vehicle_kind
 from railbridge.vehicle.static import GRAVITY_M_PER_S2
 
 __all__ = ["TRAIN_MODELS", "RunContext", "TrainModelEntry", "TrainPart"]
@@ -186,16 +181,16 @@ def _simulate_full(part: TrainPart, ctx: RunContext) -> RunHistory:
 
 def _build_moving_force(scenario: Scenario, structure: Structure) -> TrainPart:
     cfg = scenario.train
-    if cfg.vehicle in MOVING_FORCE_NAMES:  # a load model of its own (HSLM-A)
-        mf = moving_force_train_by_name(cfg.vehicle)
-    else:  # the static axle loads of a library vehicle
+    if vehicle_kind(cfg.vehicle) == "moving_force":  # a load model of its own (HSLM-A, a file)
+        mf = resolve_vehicle(cfg.vehicle)
+    else:  # the static axle loads of a full vehicle
         mf = moving_forces_from_train(train_from_config(cfg))
     return TrainPart(np.asarray(mf.axle_offsets_m), mf)
 
 
 def _build_sprung_mass(scenario: Scenario, structure: Structure) -> TrainPart:
     cfg = scenario.train
-    sm = sprung_mass_by_name(cfg.vehicle)
+    sm = resolve_vehicle(cfg.vehicle)
     return TrainPart(-cfg.car_length_m * np.arange(cfg.n_cars), sm)
 
 

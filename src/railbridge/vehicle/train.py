@@ -17,7 +17,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cached_property
-from typing import Protocol
+from typing import Any, Protocol
 
 import numpy as np
 
@@ -134,7 +134,7 @@ def make_train(
 class TrainLike(Protocol):
     """What :func:`train_from_config` reads: the scenario's ``[train]`` table."""
 
-    vehicle: str
+    vehicle: Any  # a library name or a vehicle definition
     n_cars: int
     car_length_m: float
 
@@ -145,4 +145,11 @@ class TrainLike(Protocol):
 def train_from_config(config: TrainLike) -> Train:
     """Build the full-model train of a scenario ``[train]`` record (duck-typed, so that this
     subsystem need not import :mod:`railbridge.params`)."""
-    return make_train(config.vehicle, config.n_cars, config.speed_m_per_s, config.car_length_m)
+    from railbridge.vehicle.catalog import resolve_vehicle  # catalog imports this module
+
+    vehicle = resolve_vehicle(config.vehicle)
+    if not isinstance(vehicle, Vehicle):
+        raise ValueError(
+            f"vehicle {vehicle.name!r} is not a full vehicle; allowed: a kind = 'full' vehicle"
+        )
+    return make_train(vehicle, config.n_cars, config.speed_m_per_s, config.car_length_m)
