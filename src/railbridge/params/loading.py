@@ -9,6 +9,7 @@ what is allowed.
 
 from __future__ import annotations
 
+import hashlib
 import json
 import tomllib
 from collections.abc import Mapping
@@ -154,6 +155,35 @@ def _resolve_vehicle(merged: dict[str, Any], source: str, base_dir: Path | None)
     merged["train"] = {**train, "vehicle": spec.model_dump(mode="json")}
 
 
+def _resolve_profile(merged: dict[str, Any], source: str, base_dir: Path | None) -> None:
+    """Make ``[irregularity] file`` absolute and record its sha256 (``file_sha256``).
+
+    The resolved scenario then names the exact profile: a study's case hash follows the
+    file's content, and a stored scenario whose file has changed since is refused.
+    """
+    irr = merged.get("irregularity")
+    if not isinstance(irr, Mapping) or not isinstance(irr.get("file"), str):
+        return
+    path = Path(irr["file"])
+    if not path.is_absolute():
+        path = (base_dir or Path.cwd()) / path
+    try:
+        digest = hashlib.sha256(path.read_bytes()).hexdigest()
+    except FileNotFoundError:
+        raise InputError(
+            f"{source}: irregularity.file = {irr['file']!r}: profile file {path} not found"
+        ) from None
+    except OSError as exc:
+        raise InputError(f"{source}: irregularity.file = {irr['file']!r}: {exc}") from None
+    stored = irr.get("file_sha256")
+    if stored is not None and stored != digest:
+        raise InputError(
+            f"{source}: irregularity.file {path} has changed since this scenario was resolved "
+            f"(sha256 {digest[:12]}…, stored {str(stored)[:12]}…); allowed: the same file"
+        )
+    merged["irregularity"] = {**irr, "file": str(path.resolve()), "file_sha256": digest}
+
+
 def scenario_from_dict(
     data: Mapping[str, Any], *, source: str = "<dict>", base_dir: str | Path | None = None
 ) -> Scenario:
@@ -175,7 +205,9 @@ def scenario_from_dict(
         One line naming the source, the key, the value and what is allowed.
     """
     merged = _deep_merge(_default_dict(), data)
-    _resolve_vehicle(merged, source, Path(base_dir) if base_dir is not None else None)
+    base = Path(base_dir) if base_dir is not None else None
+    _resolve_vehicle(merged, source, base)
+    _resolve_profile(merged, source, base)
     try:
         # JSON mode: strict types, but TOML strings are accepted for enums and arrays for tuples.
         return Scenario.model_validate_json(json.dumps(merged))

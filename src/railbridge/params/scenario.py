@@ -27,6 +27,7 @@ __all__ = [
     "BearingsConfig",
     "BridgeConfig",
     "DamageEntry",
+    "DefectEntry",
     "IrregularityConfig",
     "IrregularitySpectrum",
     "ReferenceFrequencyMode",
@@ -77,6 +78,7 @@ class IrregularitySpectrum(StrEnum):
     GERMAN_HIGH = "german_high"
     CHINESE_BALLASTLESS = "chinese_ballastless"
     NONE = "none"
+    FILE = "file"  # a measured profile, irregularity.file
 
 
 class RunConfig(_Record):
@@ -293,12 +295,35 @@ class BearingsConfig(_Record):
         )
 
 
+class DefectEntry(_Record):
+    """One ``[[irregularity.defect]]``: a cosine dip or bump (``irregularity.profiles``)."""
+
+    kind: Literal["dip", "bump"]
+    wavelength_m: PositiveFloat
+    depth_m: PositiveFloat
+    position_m: float  # x of its start
+    rail: Literal["both", "left", "right"] = "both"
+
+
 class IrregularityConfig(_Record):
-    """``[irregularity]``: spectrum and wavelength window (verification.md §5)."""
+    """``[irregularity]``: spectrum and wavelength window (verification.md §5), or a measured
+    profile file, and local defects added to either."""
 
     spectrum: IrregularitySpectrum
     min_wavelength_m: PositiveFloat
     max_wavelength_m: PositiveFloat
+    file: Annotated[str, Field(min_length=1)] | None = None  # made absolute by the loader
+    file_sha256: Annotated[str, Field(pattern=r"^[0-9a-f]{64}$")] | None = None
+    defect: tuple[DefectEntry, ...] = ()
+
+    @model_validator(mode="after")
+    def _file_with_its_spectrum(self) -> IrregularityConfig:
+        if (self.spectrum is IrregularitySpectrum.FILE) != (self.file is not None):
+            raise ValueError(
+                f"spectrum = {self.spectrum.value!r} and file = {self.file!r}; allowed: "
+                "spectrum = 'file' together with file = 'profile.csv', or no file"
+            )
+        return self
 
     @model_validator(mode="after")
     def _window_ordered(self) -> IrregularityConfig:

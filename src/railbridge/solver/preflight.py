@@ -30,7 +30,8 @@ from railbridge.bridge.girder import span_geometry
 from railbridge.contact.wheel_rail import WheelRailLaw
 from railbridge.cost import check_memory
 from railbridge.errors import InputError
-from railbridge.params.scenario import Scenario, TrackModel, TrainModel
+from railbridge.irregularity.profiles import read_profile
+from railbridge.params.scenario import IrregularitySpectrum, Scenario, TrackModel, TrainModel
 from railbridge.solver.reduced_track import RailSupport, boef_support
 from railbridge.track.builder import DeckLine, fe_extent
 from railbridge.track.rail import rail_by_name
@@ -44,10 +45,12 @@ __all__ = [
     "RunPlan",
     "axle_offsets",
     "check_full_time_step",
+    "check_irregularity",
     "check_simple_time_step",
     "check_structure_size",
     "check_vehicle",
     "estimate_run",
+    "irregularity_path",
     "plan_run",
     "preflight",
 ]
@@ -133,6 +136,50 @@ _MODEL_KINDS = {
     TrainModel.MOVING_FORCE: ("moving_force", "full"),
     TrainModel.SPRUNG_MASS: ("sprung_mass",),
 }
+
+
+def irregularity_path(
+    plan: RunPlan, axle_offsets_m: NDArray, speed_m_per_s: float
+) -> tuple[float, float]:
+    """(x0, length) of the track the wheels travel, with 5 m before and 15 m after."""
+    x0 = plan.leading_axle_start_m + float(np.min(axle_offsets_m)) - 5.0
+    length = plan.end_time_s * speed_m_per_s - float(np.min(axle_offsets_m)) + 20.0
+    return x0, length
+
+
+def check_irregularity(scenario: Scenario, plan: RunPlan, offsets_m: NDArray) -> None:
+    """Refuse a profile file or defects the run cannot use (one line, exit status 2).
+
+    A profile file must read (:func:`railbridge.irregularity.profiles.read_profile`), cover
+    every wheel's path (from the last axle's start to the leading axle's end) and be sampled
+    at least 4 times per ``min_wavelength_m``, the shortest wave the run is meant to carry.
+    Profiles and defects need the wheel–rail contact of the full model.
+    """
+    irr = scenario.irregularity
+    file = irr.spectrum is IrregularitySpectrum.FILE
+    if not (file or irr.defect):
+        return
+    if scenario.train.model is not TrainModel.FULL:
+        raise InputError(
+            f"[irregularity] a profile file or defects need train.model = 'full' (the "
+            f"{scenario.train.model.value!r} model has no wheel-rail contact to follow them)"
+        )
+    if not file:
+        return
+    profile = read_profile(irr.file)
+    lo = plan.leading_axle_start_m + float(np.min(offsets_m))
+    hi = plan.leading_axle_start_m + plan.end_time_s * scenario.train.speed_m_per_s
+    if profile.x_m[0] > lo or profile.x_m[-1] < hi:
+        raise InputError(
+            f"{irr.file}: the profile covers x = {profile.x_m[0]:g} … {profile.x_m[-1]:g} m; "
+            f"allowed: at least {lo:.6g} … {hi:.6g} m, the wheels' path in this run"
+        )
+    if profile.max_spacing_m > irr.min_wavelength_m / 4.0:
+        raise InputError(
+            f"{irr.file}: rows up to {profile.max_spacing_m:g} m apart; allowed: at most "
+            f"{irr.min_wavelength_m / 4.0:g} m, a quarter of irregularity.min_wavelength_m = "
+            f"{irr.min_wavelength_m:g} m (the shortest wave the run is to carry)"
+        )
 
 
 def check_vehicle(scenario: Scenario) -> None:
@@ -351,6 +398,7 @@ def preflight(scenario: Scenario, *, max_memory_bytes: float | None = None) -> R
     else:
         check_simple_time_step(scenario)
     estimate = estimate_run(scenario)
+    check_irregularity(scenario, estimate.plan, axle_offsets(scenario))
     check_memory(
         f"this run ({estimate.plan.n_steps:,} steps of {scenario.run.time_step_s:g} s, "
         f"≈ {estimate.n_dofs:,} structural DOFs)",

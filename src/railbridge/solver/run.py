@@ -15,21 +15,22 @@ states its filters in the result's attrs).
 from __future__ import annotations
 
 from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 import xarray as xr
 
-from railbridge.irregularity import generate_sample
+from railbridge.irregularity.build import track_irregularity
 from railbridge.irregularity.samples import IrregularitySample
-from railbridge.params.scenario import IrregularitySpectrum, Scenario
+from railbridge.params.scenario import Scenario
 from railbridge.results import assemble_result
-from railbridge.solver.preflight import RunPlan, plan_run, preflight
+from railbridge.solver.preflight import RunPlan, irregularity_path, plan_run, preflight
 from railbridge.solver.structural import StructuralNewmark
 from railbridge.solver.track_lines import track_geometry
 from railbridge.solver.trains import TRAIN_MODELS, RunContext
 from railbridge.structure.model import Structure, build_structure
 
-__all__ = ["run_scenario"]
+__all__ = ["run_scenario", "with_vehicle"]
 
 _PROGRESS_EVERY = 500
 
@@ -37,19 +38,34 @@ _PROGRESS_EVERY = 500
 def _irregularity(
     scenario: Scenario, plan: RunPlan, axle_offsets: np.ndarray
 ) -> IrregularitySample | None:
-    """The seeded irregularity sample under the whole train's path (None: no spectrum)."""
-    if scenario.irregularity.spectrum is IrregularitySpectrum.NONE:
-        return None
-    x0 = plan.leading_axle_start_m + float(np.min(axle_offsets)) - 5.0
-    length = plan.end_time_s * scenario.train.speed_m_per_s - float(np.min(axle_offsets)) + 20.0
-    return generate_sample(
-        scenario.irregularity.spectrum.value,
-        length_m=length,
-        seed=scenario.run.seed,
-        min_wavelength_m=scenario.irregularity.min_wavelength_m,
-        max_wavelength_m=scenario.irregularity.max_wavelength_m,
-        x0_m=x0,
+    """The seeded sample, profile file and defects under the whole train's path."""
+    x0, length = irregularity_path(plan, axle_offsets, scenario.train.speed_m_per_s)
+    return track_irregularity(
+        scenario.irregularity, seed=scenario.run.seed, x0_m=x0, length_m=length
     )
+
+
+def with_vehicle(scenario: Scenario, vehicle: Any) -> Scenario:
+    """``scenario`` with ``[train] vehicle`` replaced by a vehicle object or definition.
+
+    ``vehicle`` is a :class:`~railbridge.vehicle.params.Vehicle`, a
+    :class:`~railbridge.vehicle.simple.SprungMass`, a
+    :class:`~railbridge.vehicle.simple.MovingForceTrain`, a vehicle-file table (dict) or a
+    library name. The object is stored as its definition, so the result can re-run the case.
+
+    Raises
+    ------
+    InputError
+        A definition the vehicle-file schema refuses.
+    """
+    from railbridge.params import scenario_from_dict
+    from railbridge.vehicle.files import vehicle_definition
+
+    if not isinstance(vehicle, str | dict):
+        vehicle = vehicle_definition(vehicle)
+    data = scenario.model_dump(mode="json", exclude_none=True)
+    data["train"]["vehicle"] = vehicle
+    return scenario_from_dict(data, source="with_vehicle")
 
 
 def run_scenario(
@@ -58,6 +74,7 @@ def run_scenario(
     *,
     structure: Structure | None = None,
     max_memory_bytes: float | None = None,
+    vehicle: Any = None,
 ) -> xr.Dataset:
     """Run ``scenario`` and return the labelled result (DESIGN §5 schema).
 
@@ -65,7 +82,9 @@ def run_scenario(
     one built from the same track, bridge, bearings and damage (for instance one adapted to
     a new speed by :meth:`~railbridge.structure.model.Structure.with_bearing_damping`);
     by default it is built from ``scenario``. ``max_memory_bytes`` caps the estimated peak
-    memory (default: :func:`railbridge.cost.memory_limit_bytes`).
+    memory (default: :func:`railbridge.cost.memory_limit_bytes`). ``vehicle`` replaces the
+    scenario's vehicle by an object built in a script (:func:`with_vehicle`), e.g.
+    ``run_scenario(sc, vehicle=MovingForceTrain("one", (0.0,), (170e3,)))``.
 
     Raises
     ------
@@ -86,6 +105,8 @@ def run_scenario(
     >>> round(float(ds.max_midspan_vertical_displacement) * 1e3, 1)  # mm
     1.9
     """
+    if vehicle is not None:
+        scenario = with_vehicle(scenario, vehicle)
     preflight(scenario, max_memory_bytes=max_memory_bytes)
     if structure is None:
         structure = build_structure(scenario)

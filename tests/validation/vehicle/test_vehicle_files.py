@@ -281,3 +281,29 @@ def test_every_example_vehicle_file_is_valid(path):
     from railbridge.params.vehicle_file import load_vehicle_file
 
     assert vehicle_from_spec(load_vehicle_file(path)) is not None
+
+
+def test_run_scenario_takes_vehicle_objects_built_in_a_script():
+    """Issue 13 item 5: the API takes a Vehicle, SprungMass or MovingForceTrain object."""
+    from dataclasses import replace
+
+    from railbridge.vehicle import MovingForceTrain, vehicle_by_name
+    from railbridge.vehicle.simple import SprungMass
+
+    base = load_scenario(EXAMPLES / "beam_with_a_vehicle_file.toml")
+    by_file = run_scenario(base)
+    sm = SprungMass("yang_yau_as_a_file", 5750.0, 1595e3, 0.0, 0.0)
+    by_object = run_scenario(base, vehicle=sm)
+    np.testing.assert_array_equal(
+        by_object.bridge_midspan_vertical_displacement, by_file.bridge_midspan_vertical_displacement
+    )
+    mf = MovingForceTrain("one_axle", (0.0,), (170e3,))
+    forces = scenario_from_dict(
+        {**base.model_dump(mode="json", exclude_none=True), "train": {"model": "moving_force"}}
+    )
+    one = run_scenario(forces, vehicle=mf)
+    assert one.wheel.size == 2 and "one_axle" in one.attrs["scenario"]
+    car = replace(vehicle_by_name("seed_crh380b"), name="stiffer")
+    short = scenario_from_dict(_short("seed_crh380b"))
+    stiffer = run_scenario(short, vehicle=car)
+    assert 'name = "stiffer"' in stiffer.attrs["scenario"]
