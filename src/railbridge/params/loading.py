@@ -131,28 +131,54 @@ def _resolve_vehicle(merged: dict[str, Any], source: str, base_dir: Path | None)
 
     The resolved scenario then holds the vehicle itself, so a result file alone can re-run
     its case and a study's case hash covers the vehicle's content, not its file name.
+    ``[[train.cars]]`` entries are resolved the same way, and ``n_cars`` and ``vehicle`` are
+    set to the cars' total and the first car.
     """
-    from railbridge.params.vehicle_file import load_vehicle_file, vehicle_spec_from_dict
-
     train = merged.get("train")
     if not isinstance(train, Mapping) or "vehicle" not in train:
         return
-    vehicle = train["vehicle"]
+    cars = train.get("cars")
+    if isinstance(cars, list) and cars:
+        resolved = []
+        for k, car in enumerate(cars):
+            if not isinstance(car, Mapping):
+                raise InputError(f"{source}: train.cars[{k + 1}] = {car!r}: allowed: a table")
+            entry = dict(car)
+            if "vehicle" in entry:
+                entry["vehicle"] = _vehicle_value(
+                    entry["vehicle"], source, base_dir, f"train.cars[{k + 1}].vehicle"
+                )
+            resolved.append(entry)
+        counts = [c.get("count") for c in resolved]
+        total = sum(c for c in counts if isinstance(c, int) and not isinstance(c, bool))
+        train = {**train, "cars": resolved, "n_cars": total}
+        if "vehicle" in resolved[0]:
+            train["vehicle"] = resolved[0]["vehicle"]
+        merged["train"] = train
+        return
+    vehicle = _vehicle_value(train["vehicle"], source, base_dir, "train.vehicle")
+    merged["train"] = {**train, "vehicle": vehicle}
+
+
+def _vehicle_value(vehicle: Any, source: str, base_dir: Path | None, key: str) -> Any:
+    """A ``vehicle`` value with a file path replaced by its validated definition."""
+    from railbridge.params.vehicle_file import load_vehicle_file, vehicle_spec_from_dict
+
     if isinstance(vehicle, str) and _is_path(vehicle):
         path = Path(vehicle)
         if not path.is_absolute():
             path = (base_dir or Path.cwd()) / path
         if not path.is_file():
             raise InputError(
-                f"{source}: train.vehicle = {vehicle!r}: vehicle file {path} not found; allowed: "
+                f"{source}: {key} = {vehicle!r}: vehicle file {path} not found; allowed: "
                 "a library name (railbridge vehicle list) or a vehicle TOML file"
             )
         spec = load_vehicle_file(path)
     elif isinstance(vehicle, Mapping):
-        spec = vehicle_spec_from_dict(dict(vehicle), source=f"{source} [train.vehicle]")
+        spec = vehicle_spec_from_dict(dict(vehicle), source=f"{source} [{key}]")
     else:
-        return
-    merged["train"] = {**train, "vehicle": spec.model_dump(mode="json")}
+        return vehicle
+    return spec.model_dump(mode="json")
 
 
 def _resolve_profile(merged: dict[str, Any], source: str, base_dir: Path | None) -> None:

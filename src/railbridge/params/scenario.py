@@ -26,6 +26,7 @@ __all__ = [
     "BearingLaw",
     "BearingsConfig",
     "BridgeConfig",
+    "CarEntry",
     "DamageEntry",
     "DefectEntry",
     "IrregularityConfig",
@@ -100,8 +101,20 @@ class RunConfig(_Record):
         return self
 
 
+class CarEntry(_Record):
+    """One ``[[train.cars]]`` entry: ``count`` cars of one vehicle, in order from the front."""
+
+    vehicle: Annotated[str, Field(min_length=1)] | VehicleSpec
+    count: Annotated[int, Field(ge=1, le=64)]
+    car_length_m: PositiveFloat | None = None  # default: train.car_length_m
+
+
 class TrainConfig(_Record):
-    """``[train]``: vehicle model, formation and speed."""
+    """``[train]``: vehicle model, formation and speed.
+
+    A formation of different cars is given by ``[[train.cars]]`` entries; ``n_cars`` and
+    ``vehicle`` then follow from them (the loader sets them to the total and the first car).
+    """
 
     model: TrainModel
     # a library name, or (resolved from a file path by the loader) the definition inline
@@ -116,6 +129,21 @@ class TrainConfig(_Record):
     flange_clearance_m: PositiveFloat
     flange_stiffness_N_per_m: PositiveFloat
     friction_coefficient: Annotated[float, Field(gt=0.0, le=1.0)]
+    cars: tuple[CarEntry, ...] = ()
+
+    @model_validator(mode="after")
+    def _formation_consistent(self) -> TrainConfig:
+        if self.cars:
+            total = sum(car.count for car in self.cars)
+            if total != self.n_cars or self.cars[0].vehicle != self.vehicle:
+                raise ValueError(
+                    f"n_cars = {self.n_cars} and vehicle with [[train.cars]] of {total} cars; "
+                    "allowed: n_cars = the cars' total and vehicle = the first entry's (the "
+                    "loader sets both)"
+                )
+            if total > 64:
+                raise ValueError(f"[[train.cars]] has {total} cars; allowed: at most 64")
+        return self
 
     @property
     def speed_m_per_s(self) -> float:

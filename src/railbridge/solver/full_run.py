@@ -267,7 +267,7 @@ class _Recorder:
     def store(self, i: int, t: float, state: NewmarkState, p, q, qdd) -> None:
         """Row i: observed structure, wheel forces, carbody accelerations over both bogies."""
         rec, obs = self.rec, self.observe
-        l_c = self.train.vehicle.geometry.bogie_half_distance_m
+        l_c = self.train.bogie_half_distances_m  # (n_cars,), each car's own
         rec["t"][i] = t
         uva = obs @ np.column_stack([state.u, state.v, state.a])
         rec["u"][i], rec["v"][i], rec["a"][i] = uva[:, 0], uva[:, 1], uva[:, 2]

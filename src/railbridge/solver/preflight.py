@@ -190,6 +190,16 @@ def check_vehicle(scenario: Scenario) -> None:
     wheel radius, bogies that do not overlap, …) are made here and not in the run.
     """
     cfg = scenario.train
+    for k, car in enumerate(cfg.cars):
+        car_kind = vehicle_kind(car.vehicle)
+        if car_kind != "full":
+            shown = car.vehicle if isinstance(car.vehicle, str) else car.vehicle.name
+            raise InputError(
+                f"[[train.cars]] entry {k + 1}: vehicle {shown!r} has kind = {car_kind!r}; "
+                "allowed: full vehicles (a formation is a train of 35-DOF cars)"
+            )
+    if cfg.cars and cfg.model is TrainModel.SPRUNG_MASS:
+        raise InputError("[[train.cars]] needs train.model = 'full' or 'moving_force'")
     kinds = _MODEL_KINDS[cfg.model]
     kind = vehicle_kind(cfg.vehicle)
     if isinstance(cfg.vehicle, str):
@@ -235,7 +245,7 @@ def check_full_time_step(dt: float, law: WheelRailLaw, support: RailSupport | No
     """
     p0 = float(np.mean(train.static_wheel_loads_N))
     k_hertz = 1.5 * p0 ** (1 / 3) / law.hertz_constant_m_per_N23
-    m_wheel = 0.5 * train.vehicle.wheelset.mass_kg
+    m_wheel = 0.5 * min(car.wheelset.mass_kg for car, _ in train.cars)  # the lightest: ω max
     omegas = [math.sqrt(2.0 * k_hertz / (2.0 * m_wheel))]
     if support is not None:
         omegas.append(math.sqrt((support.stiffness_N_per_m + k_hertz) / support.mass_kg))

@@ -50,8 +50,10 @@ def with_vehicle(scenario: Scenario, vehicle: Any) -> Scenario:
 
     ``vehicle`` is a :class:`~railbridge.vehicle.params.Vehicle`, a
     :class:`~railbridge.vehicle.simple.SprungMass`, a
-    :class:`~railbridge.vehicle.simple.MovingForceTrain`, a vehicle-file table (dict) or a
-    library name. The object is stored as its definition, so the result can re-run the case.
+    :class:`~railbridge.vehicle.simple.MovingForceTrain`, a vehicle-file table (dict), a
+    library name, or a formation: a list of (vehicle, count) or (vehicle, count, car length)
+    from the front. Objects are stored as their definitions, so the result can re-run the
+    case.
 
     Raises
     ------
@@ -61,10 +63,19 @@ def with_vehicle(scenario: Scenario, vehicle: Any) -> Scenario:
     from railbridge.params import scenario_from_dict
     from railbridge.vehicle.files import vehicle_definition
 
-    if not isinstance(vehicle, str | dict):
-        vehicle = vehicle_definition(vehicle)
+    def definition(obj: Any) -> Any:
+        return obj if isinstance(obj, str | dict) else vehicle_definition(obj)
+
     data = scenario.model_dump(mode="json", exclude_none=True)
-    data["train"]["vehicle"] = vehicle
+    if isinstance(vehicle, list | tuple):  # a formation: (vehicle, count[, car length]) each
+        data["train"]["cars"] = [
+            {"vehicle": definition(entry[0]), "count": int(entry[1])}
+            | ({"car_length_m": float(entry[2])} if len(entry) > 2 else {})
+            for entry in vehicle
+        ]
+    else:
+        data["train"].pop("cars", None)
+        data["train"]["vehicle"] = definition(vehicle)
     return scenario_from_dict(data, source="with_vehicle")
 
 

@@ -42,6 +42,7 @@ from railbridge.vehicle.suspension import (
 from railbridge.vehicle.train import Train
 
 __all__ = [
+    "FormationSystem",
     "VehicleSystem",
     "build_vehicle_system",
     "contact_point_displacements",
@@ -102,8 +103,58 @@ class VehicleSystem:
         )
 
 
-def build_vehicle_system(train: Train) -> VehicleSystem:
-    """Assemble M, K, C and the nonlinear element rows of ``train`` (once)."""
+@dataclass(frozen=True)
+class FormationSystem:
+    """The equations of a train of different cars: one :class:`VehicleSystem` per run of
+    consecutive identical cars (``groups``: first car, system).
+
+    The internal states s keep one row per car and as many columns as the car type with the
+    most Maxwell elements; a car type with fewer leaves its extra columns at 0 (their rate
+    is 0).
+    """
+
+    train: Train
+    groups: tuple[tuple[int, VehicleSystem], ...]
+
+    @property
+    def n_cars(self) -> int:
+        return self.train.n_cars
+
+    @property
+    def n_dof(self) -> int:
+        return self.train.n_cars * N_DOF_PER_CAR
+
+    @property
+    def n_internal_per_car(self) -> int:
+        return max(system.n_internal_per_car for _, system in self.groups)
+
+
+def _car_groups(train: Train) -> list[tuple[int, int]]:
+    """(first car, number of cars) of each run of consecutive identical cars."""
+    runs: list[tuple[int, int]] = []
+    for k, (car, length) in enumerate(train.cars):
+        if runs and train.cars[runs[-1][0]] == (car, length):
+            runs[-1] = (runs[-1][0], runs[-1][1] + 1)
+        else:
+            runs.append((k, 1))
+    return runs
+
+
+def build_vehicle_system(train: Train) -> VehicleSystem | FormationSystem:
+    """Assemble M, K, C and the nonlinear element rows of ``train`` (once); a formation of
+    different cars gets one system per group of identical cars (:class:`FormationSystem`)."""
+    if train.formation is not None and not train.uniform:
+        groups = []
+        for first, count in _car_groups(train):
+            car, length = train.cars[first]
+            group = Train(car, count, train.speed_m_per_s, length)
+            groups.append((first, _uniform_system(group)))
+        return FormationSystem(train, tuple(groups))
+    return _uniform_system(train)
+
+
+def _uniform_system(train: Train) -> VehicleSystem:
+    """M, K, C and the nonlinear rows of a train of identical cars."""
     layout = suspension_layout(train.vehicle)
     stiffness, damping = linear_matrices(layout)
     mass = car_mass_vector(train.vehicle)
@@ -146,6 +197,8 @@ def vehicle_rates(
     qddot : ndarray, shape of ``q``
     sdot : ndarray, shape (n_cars, n_maxwell)
     """
+    if isinstance(system, FormationSystem):
+        return _formation_rates(system, q, qdot, s, wheelset_forces)
     n = system.n_cars
     displacement = q.reshape(n, N_DOF_PER_CAR)
     velocity = qdot.reshape(n, N_DOF_PER_CAR)
@@ -166,6 +219,22 @@ def vehicle_rates(
             group.damper.law, element_force
         )
     qddot = force * system.inverse_mass
+    return qddot.reshape(q.shape), sdot
+
+
+def _formation_rates(system: FormationSystem, q, qdot, s, wheelset_forces):
+    """:func:`vehicle_rates` group by group (cars are coupled only through the track)."""
+    displacement = q.reshape(system.n_cars, N_DOF_PER_CAR)
+    velocity = qdot.reshape(system.n_cars, N_DOF_PER_CAR)
+    forces = wheelset_forces.reshape(system.n_cars, 4, 5)
+    qddot = np.empty_like(displacement)
+    sdot = np.zeros_like(s)
+    for first, group in system.groups:
+        cars = slice(first, first + group.n_cars)
+        n_s = group.n_internal_per_car
+        qddot[cars], sdot[cars, :n_s] = vehicle_rates(
+            group, displacement[cars], velocity[cars], s[cars, :n_s], forces[cars]
+        )
     return qddot.reshape(q.shape), sdot
 
 
