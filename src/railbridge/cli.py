@@ -350,11 +350,19 @@ def scenario() -> None:
 
 
 @scenario.command("default")
-def scenario_default() -> None:
+@click.option(
+    "--track",
+    type=click.Choice(["slab", "ballasted"]),
+    default="slab",
+    show_default=True,
+    help="slab: CRTS slab track, Chinese ballastless spectrum 2-200 m; ballasted: ballasted "
+    "track, German low interference 2-120 m.",
+)
+def scenario_default(track: str) -> None:
     """Print the built-in default scenario (TOML), a starting point to edit."""
     from railbridge.params import default_scenario_text
 
-    click.echo(default_scenario_text(), nl=False)
+    click.echo(default_scenario_text(track), nl=False)
 
 
 def _stored_scenario(result: Path) -> Any:

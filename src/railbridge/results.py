@@ -33,14 +33,17 @@ from railbridge.params.loading import scenario_to_toml
 from railbridge.params.scenario import Scenario
 
 __all__ = [
+    "DECK_FILTER_ORDER",
     "FLIGHT_FRACTION",
     "REQUIRED_SUMMARIES",
     "REQUIRED_VARIABLES",
+    "DeckBand",
     "RunHistory",
     "add_summaries",
     "assemble_result",
     "check_schema",
     "decimate",
+    "deck_acceleration_band",
     "interval_mean",
     "make_result",
     "read_result",
@@ -315,7 +318,53 @@ def _sperling(acc: NDArray, dt_out: float, axis: Axis) -> NDArray:
     )
 
 
-def _run_attrs(structure: Any, dt: float, k: int, deck_cut: float) -> dict[str, Any]:
+#: Order of the deck-acceleration Butterworth filter (zero phase: applied forward and back).
+DECK_FILTER_ORDER = 8
+#: The filter's cutoff is f_max / DECK_PASS_RATIO, so that the zero-phase gain at f_max is
+#: 1 / (1 + 0.75^16) = 0.990: the band up to f_max passes essentially unattenuated.
+DECK_PASS_RATIO = 0.75
+#: f3 / f2 of a simply supported Euler beam (9 / 4), the fallback when no mode is found.
+SIMPLY_SUPPORTED_F3_OVER_F2 = 2.25
+
+
+@dataclass(frozen=True)
+class DeckBand:
+    """The band over which the deck acceleration is evaluated (EN 1990 A2.4.4.2.1(4))."""
+
+    f1_Hz: float
+    f3_Hz: float
+    max_Hz: float  # max(30 Hz, 1.5 f1, f3)
+    cutoff_Hz: float  # of the low-pass filter
+    f3_source: str = "its vertical mode"
+
+    @property
+    def description(self) -> str:
+        """The filter as the result's attrs state it."""
+        gain = 1.0 / (1.0 + DECK_PASS_RATIO ** (2 * DECK_FILTER_ORDER))
+        return (
+            f"zero-phase {DECK_FILTER_ORDER}th-order Butterworth low-pass at "
+            f"{self.cutoff_Hz:.4g} Hz, chosen so that the band up to max(30 Hz, 1.5 f1, f3) = "
+            f"{self.max_Hz:.4g} Hz (f1 = {self.f1_Hz:.4g} Hz, f3 = {self.f3_Hz:.4g} Hz, "
+            f"{self.f3_source}; EN 1990 A2.4.4.2.1(4)) passes with a gain of at least {gain:.3f}"
+        )
+
+
+def deck_acceleration_band(structure: Any, mode: str) -> DeckBand | None:
+    """The deck-acceleration band of ``structure``; None for ``mode = "none"`` (raw)."""
+    if mode == "none":
+        return None
+    f1, f2 = (float(f) for f in structure.rayleigh_modes_Hz)
+    try:
+        f3, how = float(structure.third_vertical_mode_Hz), "its vertical mode"
+    except RuntimeError:
+        # a short girder under heavy track shares its third-order modes with the track (no
+        # mode has half its energy in the girder): the simply supported ratio f3 = 2.25 f2
+        f3, how = SIMPLY_SUPPORTED_F3_OVER_F2 * f2, "estimated as 2.25 f2 (no vertical mode)"
+    f_max = max(30.0, 1.5 * f1, f3)
+    return DeckBand(f1, f3, f_max, f_max / DECK_PASS_RATIO, how)
+
+
+def _run_attrs(structure: Any, dt: float, k: int, deck: DeckBand | None) -> dict[str, Any]:
     """Dataset attrs of a run: the integration step, the filters used, the structure."""
     dt_out = dt * k
     return {
@@ -328,8 +377,7 @@ def _run_attrs(structure: Any, dt: float, k: int, deck_cut: float) -> dict[str, 
         "(keeps P >= 0 where a Butterworth filter rings below zero after a landing)"
         if k > 1
         else "none",
-        "deck_acceleration_filter": f"zero-phase 4th-order Butterworth low-pass at "
-        f"{deck_cut:g} Hz (max(30 Hz, 1.5 f1))",
+        "deck_acceleration_filter": deck.description if deck is not None else "none (raw)",
         "carbody_acceleration_location": "above the front bogie centre (rear in *_rear)",
         "derailment_factor_evaluation": f"NaN where P < {FLIGHT_FRACTION:g} P0 (flight)",
         "rayleigh_modes_Hz": list(structure.rayleigh_modes_Hz),
@@ -349,8 +397,9 @@ def assemble_result(
     Every history is computed at the integration step and decimated by ``decimation`` after
     a zero-phase Butterworth low-pass at 0.4 × the output rate, except the wheel–rail
     forces, which are averaged over each output interval (:func:`interval_mean`: a wheel
-    load stays ≥ 0); bridge accelerations are low-passed at max(30 Hz, 1.5 f₁) (EN 1990
-    A2.4.4.2.1). ``structure`` gives the
+    load stays ≥ 0); bridge accelerations are evaluated up to max(30 Hz, 1.5 f₁, f₃) (EN 1990
+    A2.4.4.2.1(4); :func:`deck_acceleration_band`) unless ``run.deck_acceleration_filter``
+    is "none". ``structure`` gives the
     observation layout, the bearing forces and f₁
     (:class:`railbridge.structure.model.Structure`).
     """
@@ -359,9 +408,11 @@ def assemble_result(
     n_spans = scenario.bridge.n_spans
     n_mid = 2 * n_spans
     t_out = history.time_s[::k]
-    deck_cut = max(30.0, 1.5 * structure.rayleigh_modes_Hz[0])
+    deck = deck_acceleration_band(structure, scenario.run.deck_acceleration_filter)
     struct_u = history.observed_displacement[:, :n_mid]
-    acc_f = lowpass(history.observed_acceleration[:, :n_mid].T, dt, deck_cut).T
+    acc_f = history.observed_acceleration[:, :n_mid]
+    if deck is not None:
+        acc_f = lowpass(acc_f.T, dt, deck.cutoff_Hz, order=DECK_FILTER_ORDER).T
     u_out, a_out = decimate(struct_u, k, dt), decimate(acc_f, k, dt)
     p_out = interval_mean(history.wheel_vertical_force_N, k)
     q_out = interval_mean(history.wheel_lateral_force_N, k)
@@ -443,5 +494,5 @@ def assemble_result(
             )
         },
         indicators=indicators,
-        attrs=_run_attrs(structure, dt, k, deck_cut),
+        attrs=_run_attrs(structure, dt, k, deck),
     )

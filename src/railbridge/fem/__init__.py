@@ -43,7 +43,13 @@ from railbridge.fem.hexa import (
     hexa_volume,
     isotropic_elasticity,
 )
-from railbridge.fem.modal import Modes, direction_fractions, energy_fractions, lowest_modes
+from railbridge.fem.modal import (
+    Modes,
+    direction_fractions,
+    energy_fractions,
+    lowest_modes,
+    modes_near,
+)
 from railbridge.fem.newmark import NewmarkHistory, newmark_linear
 from railbridge.fem.springs import (
     GROUND,
@@ -91,6 +97,7 @@ __all__ = [
     "hexa_volume",
     "isotropic_elasticity",
     "lowest_modes",
+    "modes_near",
     "newmark_linear",
     "point_spring_matrices",
     "rayleigh_coefficients",

@@ -20,7 +20,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["Modes", "direction_fractions", "energy_fractions", "lowest_modes"]
+__all__ = ["Modes", "direction_fractions", "energy_fractions", "lowest_modes", "modes_near"]
 
 _DEFAULT_SHIFT = -((2.0 * np.pi * 1.0) ** 2)  # −(2π·1 Hz)²: below every λ ≥ 0
 _SEED = 20240611  # fixed ARPACK start vector (DESIGN §7: no unseeded randomness)
@@ -140,6 +140,36 @@ def lowest_modes(
             "(is M positive definite and K symmetric?)"
         )
     return Modes(lam, phi)
+
+
+def modes_near(
+    stiffness: sp.sparray | sp.spmatrix,
+    mass: sp.sparray | sp.spmatrix,
+    frequency_Hz: float,
+    n_modes: int,
+    *,
+    dense_below: int = 400,
+) -> Modes:
+    r"""The ``n_modes`` eigenpairs of :math:`K φ = ω^2 M φ` nearest to ``frequency_Hz``.
+
+    Shift-invert Lanczos about the positive shift σ = (2π f)² (Ericsson & Ruhe 1980):
+    K − σM is indefinite there, so it is factored with partial pivoting (SuperLU). Used for
+    a mode well above the lowest ones, e.g. the third vertical bending order of a span,
+    without computing every mode below it. Returned in ascending order, mass-normalised.
+    """
+    n = stiffness.shape[0]
+    n_modes = min(n_modes, n - 2)
+    sigma = (2.0 * np.pi * frequency_Hz) ** 2
+    if n < dense_below:
+        k, m = sp.csc_array(stiffness).toarray(), sp.csc_array(mass).toarray()
+        lam, phi = sla.eigh(k, m)
+        pick = np.sort(np.argsort(np.abs(lam - sigma))[:n_modes])
+        return Modes(lam[pick], _normalise(phi[:, pick], m))
+    k_op, m_op = sp.csc_array(stiffness), sp.csc_array(mass)
+    v0 = np.random.default_rng(_SEED).standard_normal(n)
+    lam, phi = spla.eigsh(k_op, k=n_modes, M=m_op, sigma=sigma, which="LM", v0=v0)
+    order = np.argsort(lam)
+    return Modes(lam[order], _normalise(phi[:, order], m_op))
 
 
 def energy_fractions(

@@ -34,9 +34,35 @@ __all__ = [
 _DEFAULT_RESOURCE = "default_scenario.toml"
 
 
-def default_scenario_text() -> str:
-    """The commented built-in default scenario, as printed by ``railbridge scenario default``."""
-    return resources.files("railbridge.params").joinpath(_DEFAULT_RESOURCE).read_text("utf-8")
+#: ``railbridge scenario default --track ballasted``: the lines that differ from the default
+#: (ballasted track; German low-interference irregularity over 2-120 m, the spectrum of
+#: ballasted track).
+_BALLASTED_LINES = {
+    'model = "slab"  ': 'model = "ballasted"',
+    'spectrum = "chinese_ballastless"': 'spectrum = "german_low"',
+    "max_wavelength_m = 200.0": "max_wavelength_m = 120.0",
+}
+
+
+def default_scenario_text(track: str = "slab") -> str:
+    """The commented built-in default scenario, as printed by ``railbridge scenario default``.
+
+    ``track = "ballasted"`` gives the same case on ballasted track with the German
+    low-interference spectrum over 2-120 m (``scenario default --track ballasted``).
+    """
+    text = resources.files("railbridge.params").joinpath(_DEFAULT_RESOURCE).read_text("utf-8")
+    if track == "slab":
+        return text
+    if track != "ballasted":
+        raise InputError(f"--track {track!r}; allowed: slab, ballasted")
+    lines = text.splitlines(keepends=True)
+    for old, new in _BALLASTED_LINES.items():
+        hits = [i for i, line in enumerate(lines) if line.startswith(old)]
+        assert len(hits) == 1, old  # the default file and this table must agree
+        line = lines[hits[0]]
+        lines[hits[0]] = f"{new:<34}{line[line.index('#') :]}" if "#" in line else new + "\n"
+    header = "# Ballasted-track variant (railbridge scenario default --track ballasted).\n"
+    return header + "".join(lines)
 
 
 def _default_dict() -> dict[str, Any]:

@@ -90,6 +90,8 @@ class RunConfig(_Record):
     lead_in_length_m: NonNegativeFloat
     run_out_time_s: NonNegativeFloat
     output_interval_s: PositiveFloat
+    # "en1990": the deck acceleration up to max(30 Hz, 1.5 f1, f3); "none": raw (to compare)
+    deck_acceleration_filter: Literal["en1990", "none"]
 
     @model_validator(mode="after")
     def _output_not_finer_than_step(self) -> RunConfig:
@@ -294,6 +296,10 @@ class BearingsConfig(_Record):
     damaged_loss_factor: NonNegativeFloat | None = None
     # 45° < α < 90°: the closed form is singular at 45° and gives C < 0 below (docs/bearing.md)
     slope_angle_deg: Annotated[float, Field(gt=45.0, lt=90.0)] | None = None
+    # Coulomb friction of the sliding bearings is not modelled: a friction force μ N in the
+    # free directions makes the bearing force depend on the sliding velocity's sign, which
+    # the factored linear structural system cannot carry without an iteration per step.
+    # Refused rather than silently ignored (issue 14 item 8; docs/bearing.md).
     friction_coefficient: Annotated[float, Field(ge=0.0, le=1.0)]
     measured_loop: MeasuredLoops | None = None
 
@@ -303,6 +309,11 @@ class BearingsConfig(_Record):
             raise ValueError(
                 "law = 'slope_angle' needs slope_angle_deg; allowed: 45 < slope_angle_deg < 90 "
                 "(the closed form is singular at 45 and gives negative damping below)"
+            )
+        if self.friction_coefficient != 0.0:
+            raise ValueError(
+                f"friction_coefficient = {self.friction_coefficient}: Coulomb friction of the "
+                "sliding bearings is not modelled; allowed: 0"
             )
         if (
             self.reference_frequency_mode is ReferenceFrequencyMode.FIXED

@@ -25,7 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from railbridge.bridge.builder import MAX_GIRDER_ELEMENT_M, PIER_ELEMENTS
+from railbridge.bridge.builder import PIER_ELEMENTS
 from railbridge.bridge.girder import span_geometry
 from railbridge.contact.wheel_rail import WheelRailLaw
 from railbridge.cost import check_memory
@@ -34,6 +34,7 @@ from railbridge.irregularity.profiles import read_profile
 from railbridge.params.scenario import IrregularitySpectrum, Scenario, TrackModel, TrainModel
 from railbridge.solver.reduced_track import RailSupport, boef_support
 from railbridge.track.builder import DeckLine, fe_extent
+from railbridge.track.no_track import TRACKLESS_GIRDER_ELEMENT_M
 from railbridge.track.rail import rail_by_name
 from railbridge.vehicle import moving_forces_from_train, train_from_config
 from railbridge.vehicle.catalog import LIBRARY_NAMES, resolve_vehicle, vehicle_kind
@@ -304,14 +305,14 @@ def check_simple_time_step(scenario: Scenario) -> None:
     Two limits: a load must not move more than one element of the line it runs on in a
     step (rail elements, or girder elements of at most 1 m without track), or it skips
     nodes and the response becomes a train of impulses; and Δt must resolve the highest
-    frequency the result reports, max(30 Hz, 1.5 f₁) for the deck acceleration (EN 1990
+    frequency the result reports, max(30 Hz, 1.5 f₁, f₃ ≈ 9 f₁) for the deck acceleration (EN 1990
     A2.4.4.2.1) and the sprung mass's own frequency, with :data:`MIN_STEPS_PER_PERIOD`
     steps per period.
     """
     dt = scenario.run.time_step_s
     v = scenario.train.speed_m_per_s
     if scenario.track.model is TrackModel.NONE:
-        element, line = MAX_GIRDER_ELEMENT_M, "girder element (at most)"
+        element, line = TRACKLESS_GIRDER_ELEMENT_M, "girder element (at most)"
     else:
         element, line = scenario.track.rail_element_length_m, "track.rail_element_length_m"
     if v * dt > element * (1.0 + 1e-9):  # exactly one element a step is allowed
@@ -320,7 +321,10 @@ def check_simple_time_step(scenario: Scenario) -> None:
             f"one {line} of {element:g} m at {scenario.train.speed_km_per_h:g} km/h; allowed: "
             f"time_step_s <= {element / v:.3g}"
         )
-    claims = {"deck acceleration": max(DECK_ACCELERATION_MIN_HZ, 1.5 * _first_bending_Hz(scenario))}
+    f1 = _first_bending_Hz(scenario)
+    # the deck acceleration's band, max(30 Hz, 1.5 f1, f3), with the simply supported f3 =
+    # 9 f1: an upper bound (bearings and piers lower f3), so the limit is on the safe side
+    claims = {"deck acceleration": max(DECK_ACCELERATION_MIN_HZ, 1.5 * f1, 9.0 * f1)}
     if scenario.train.model is TrainModel.SPRUNG_MASS:
         sm = resolve_vehicle(scenario.train.vehicle)
         claims["sprung mass"] = math.sqrt(sm.stiffness_N_per_m / sm.sprung_mass_kg) / (2 * math.pi)
@@ -338,7 +342,7 @@ def _estimated_dofs(scenario: Scenario) -> int:
     b = scenario.bridge
     track = scenario.track
     if track.model is TrackModel.NONE:
-        girder_nodes = b.n_spans * (math.ceil(b.girder_length_m / MAX_GIRDER_ELEMENT_M) + 6)
+        girder_nodes = b.n_spans * (math.ceil(b.girder_length_m / TRACKLESS_GIRDER_ELEMENT_M) + 6)
         pier_nodes = (b.n_spans + 1) * (PIER_ELEMENTS + 1) if b.piers == "beam" else 0
         return 6 * (girder_nodes + pier_nodes + 4 * b.n_spans)
     extent = fe_extent(track, _deck(scenario))

@@ -149,4 +149,29 @@ def run_scenario(
     )
     report(0)  # set-up done
     history = model.simulate(train, context)
-    return assemble_result(history, structure, scenario, plan.decimate)
+    result = assemble_result(history, structure, scenario, plan.decimate)
+    return _with_passage_times(result, structure, plan, train.axle_offsets_m, scenario)
+
+
+def _with_passage_times(
+    ds: xr.Dataset, structure: Structure, plan: RunPlan, offsets: np.ndarray, scenario: Scenario
+) -> xr.Dataset:
+    """Add when the leading axle enters and the last axle leaves each span (girder ends), so
+    histories can be aligned with other tools or measurements."""
+    geo = structure.full.geometry
+    v = scenario.train.speed_m_per_s
+    last = float(np.min(offsets))
+    entry = (np.asarray(geo.girder_start_m) - plan.leading_axle_start_m) / v
+    leave = (np.asarray(geo.girder_end_m) - plan.leading_axle_start_m - last) / v
+    ds["span_entry_time"] = xr.DataArray(
+        entry,
+        dims=("span",),
+        attrs={"units": "s", "long_name": "time the leading axle reaches the girder's start"},
+    )
+    ds["span_exit_time"] = xr.DataArray(
+        leave,
+        dims=("span",),
+        attrs={"units": "s", "long_name": "time the last axle leaves the girder's end"},
+    )
+    ds.attrs["leading_axle_start_m"] = plan.leading_axle_start_m
+    return ds

@@ -9,6 +9,7 @@ distribution of its kinetic energy.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -17,7 +18,14 @@ import xarray as xr
 from numpy.typing import NDArray
 
 from railbridge.bearing import bearing_elements, reference_frequency
-from railbridge.fem import Dof, Modes, energy_fractions, lowest_modes, rayleigh_coefficients
+from railbridge.fem import (
+    Dof,
+    Modes,
+    energy_fractions,
+    lowest_modes,
+    modes_near,
+    rayleigh_coefficients,
+)
 from railbridge.fem.parts import NodeKind
 from railbridge.params.scenario import Scenario
 from railbridge.structure.build import FullModel, assemble_full_model
@@ -49,6 +57,42 @@ class Structure:
     def n_dofs(self) -> int:
         """Size of the reduced system."""
         return int(self.stiffness.shape[0])
+
+    @functools.cached_property
+    def third_vertical_mode_Hz(self) -> float:
+        """f₃: the lowest vertical girder mode of the third bending order (EN 1990 A2.4.4.2.1(4)).
+
+        The lowest vertical girder mode (≥ 50 % of its kinetic energy in girder u_z) at or
+        above 1.5 f₂, as f₂ is the lowest one at or above 1.5 f₁ (:func:`_rayleigh_modes`).
+        A simply supported beam has f₃ = 2.25 f₂, a girder on soft bearings ≈ 1.9 f₂ (the
+        default span: 34.95 Hz = 1.88 f₂). Windows of the 6 N + 10 modes nearest to a
+        frequency (N spans) walk up from just above 1.5 f₂ until one holds a vertical mode;
+        the first window reaches below 1.5 f₂, so none is skipped. Computed on first use
+        (one factorisation a window, ≈ 0.3-1.5 s).
+
+        Raises
+        ------
+        RuntimeError
+            If no such mode is found.
+        """
+        f2 = self.rayleigh_modes_Hz[1]
+        threshold = _SECOND_ORDER_RATIO * f2
+        girder_z = self.group_dofs(NodeKind.GIRDER, Dof.UZ)
+        n_modes = 6 * self.full.geometry.girder_start_m.size + 10
+        # windows of modes walking up from just above 1.5 f2: the first holds the modes on
+        # both sides of the threshold, each next one starts where the last one ended
+        centre = 1.1 * threshold
+        for _ in range(8):
+            modes = modes_near(self.stiffness, self.mass, centre, n_modes)
+            f = modes.frequencies_Hz
+            frac = energy_fractions(modes.shapes, self.mass, girder_z)
+            third = f[(frac >= _VERTICAL_MODE_FRACTION) & (f >= threshold)]
+            if third.size:
+                return float(third.min())
+            centre = f[-1] + 0.5 * (f[-1] - f[0])
+        raise RuntimeError(
+            f"no vertical girder mode at or above 1.5 f2 = {threshold:.4g} Hz up to {f[-1]:.4g} Hz"
+        )
 
     def reduced(self, full_dofs: NDArray) -> NDArray:
         """Reduced index of full DOFs (−1 where removed)."""

@@ -14,7 +14,15 @@ from railbridge.fem.parts import ModelParts
 from railbridge.params.scenario import TrackConfig
 from railbridge.track.builder import DeckLine, Girders, fe_extent
 
-__all__ = ["NoTrack"]
+__all__ = ["TRACKLESS_GIRDER_ELEMENT_M", "NoTrack"]
+
+#: Girder element length without track. The wheels load the girder itself, and a moving
+#: point load's consistent nodal loads have a kink at every node it crosses: at speed v that
+#: forces the girder at v / Δx and its harmonics, which with 1 m elements (56 Hz at
+#: 200 km/h) lies inside the deck-acceleration band of EN 1990 and added 17 % to the
+#: acceleration of verification.md's beam. With 0.25 m the crossing frequency is 4× higher,
+#: above the band's filter (tests/validation/coupled/test_deck_acceleration.py).
+TRACKLESS_GIRDER_ELEMENT_M = 0.25
 
 
 class NoTrack:
@@ -27,10 +35,13 @@ class NoTrack:
     def __init__(self, track: TrackConfig, deck: DeckLine) -> None:
         self.rail_axis_z_m = deck.deck_z_m
         self.wheel_range_m = fe_extent(track, deck).wheel_range_m
+        self.deck = deck
 
     def girder_stations(self, span: int) -> NDArray:
-        """No station beyond the bridge's own."""
-        return np.empty(0)
+        """Stations every :data:`TRACKLESS_GIRDER_ELEMENT_M` along the girder (module note)."""
+        start, end = self.deck.girder_start_m[span], self.deck.girder_end_m[span]
+        n = int(np.ceil((end - start) / TRACKLESS_GIRDER_ELEMENT_M))
+        return np.linspace(start, end, n + 1)
 
     def add_nodes(self, parts: ModelParts) -> None:
         """No nodes."""

@@ -96,11 +96,11 @@ MATRIX = [
         {"s.toml": _toml('[train]\nmodel = "moving_force"\n'
                          "[run]\ntime_step_s = 0.5\noutput_interval_s = 0.5\n")},
         ("scenario", "check", "{tmp}/s.toml"), 2, "moves the loads 48.6 m per step"),
-    Row("moving-force-unresolved", 7, "moving forces, no track, Δt = 5 ms (deck acc. to 30 Hz)",
+    Row("moving-force-unresolved", 7, "moving forces, no track, Δt = 2.5 ms (deck band to f3)",
         {"s.toml": _toml('[train]\nmodel = "moving_force"\n[track]\nmodel = "none"\n'
-                         "[run]\ntime_step_s = 5e-3\noutput_interval_s = 5e-3\n")},
+                         "[run]\ntime_step_s = 2.5e-3\noutput_interval_s = 2.5e-3\n")},
         ("scenario", "check", "{tmp}/s.toml"), 2,
-        "resolves the deck acceleration up to 30 Hz with fewer than 10 steps"),
+        "resolves the deck acceleration up to 46.2 Hz with fewer than 10 steps"),
     Row("empty-file", 8, "an empty scenario file", {"s.toml": ""},
         ("run", "{tmp}/s.toml", "-o", "{tmp}/r.nc"), 2, "missing key 'schema_version'"),
     Row("no-schema-version", 8, "a scenario without `schema_version`",

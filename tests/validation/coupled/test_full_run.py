@@ -70,9 +70,9 @@ def test_crawling_train_gives_the_static_deflection():
             "run": {
                 "lead_in_length_m": 0.5,
                 "run_out_time_s": 0.0,
-                # 10 steps per period of 30 Hz, the highest frequency a result resolves
-                "time_step_s": 3e-3,
-                "output_interval_s": 3e-3,
+                # 10 steps per period of the deck-acceleration band's top, f3 ≈ 9 f1 = 46 Hz
+                "time_step_s": 2e-3,
+                "output_interval_s": 2e-3,
             },
         }
     )
