@@ -252,8 +252,8 @@ class RunHistory:
         > 0) and Q on the rail (y left)
     static_wheel_load_N : (n_wheels,) P0
     wheel_labels : n_wheels labels like ``car1.axle1.left``
-    carbody_vertical_acceleration, carbody_lateral_acceleration : (n_t, n_cars, 2), above
-        the front and the rear bogie centre (m/s²)
+    carbody_vertical_acceleration, carbody_lateral_acceleration : (n_t, n_cars, 3), above
+        the front and the rear bogie centre and at the carbody's centre of gravity (m/s²)
     """
 
     time_s: NDArray
@@ -378,10 +378,42 @@ def _run_attrs(structure: Any, dt: float, k: int, deck: DeckBand | None) -> dict
         if k > 1
         else "none",
         "deck_acceleration_filter": deck.description if deck is not None else "none (raw)",
-        "carbody_acceleration_location": "above the front bogie centre (rear in *_rear)",
+        "carbody_acceleration_location": "above the front bogie centre (rear in *_rear, the "
+        "carbody's centre of gravity in *_cog)",
         "derailment_factor_evaluation": f"NaN where P < {FLIGHT_FRACTION:g} P0 (flight)",
         "rayleigh_modes_Hz": list(structure.rayleigh_modes_Hz),
         "n_structure_dofs": structure.n_dofs,
+    }
+
+
+def _carbody_positions(cv_out: NDArray, cl_out: NDArray) -> dict[str, tuple]:
+    """The carbody accelerations above the rear bogie and at the CoG (the front's are the
+    schema's ``carbody_*_acceleration``)."""
+    return {
+        "carbody_vertical_acceleration_rear": (
+            ("car", "time"),
+            cv_out[:, :, 1].T,
+            "m/s2",
+            "carbody vertical acceleration above the rear bogie",
+        ),
+        "carbody_lateral_acceleration_rear": (
+            ("car", "time"),
+            cl_out[:, :, 1].T,
+            "m/s2",
+            "carbody lateral acceleration above the rear bogie",
+        ),
+        "carbody_vertical_acceleration_cog": (
+            ("car", "time"),
+            cv_out[:, :, 2].T,
+            "m/s2",
+            "carbody vertical acceleration at its centre of gravity",
+        ),
+        "carbody_lateral_acceleration_cog": (
+            ("car", "time"),
+            cl_out[:, :, 2].T,
+            "m/s2",
+            "carbody lateral acceleration at its centre of gravity",
+        ),
     }
 
 
@@ -436,18 +468,7 @@ def assemble_result(
     dt_out = dt * k
     h = wheelset_lateral_force(q_out[:, 0::2], q_out[:, 1::2])
     extra = {
-        "carbody_vertical_acceleration_rear": (
-            ("car", "time"),
-            cv_out[:, :, 1].T,
-            "m/s2",
-            "carbody vertical acceleration above the rear bogie",
-        ),
-        "carbody_lateral_acceleration_rear": (
-            ("car", "time"),
-            cl_out[:, :, 1].T,
-            "m/s2",
-            "carbody lateral acceleration above the rear bogie",
-        ),
+        **_carbody_positions(cv_out, cl_out),
         "sperling_index_vertical": (
             ("car",),
             _sperling(cv_out[:, :, 0], dt_out, Axis.VERTICAL),

@@ -82,7 +82,7 @@ class FullHistory:
     structure_acceleration: NDArray
     vertical_force_N: NDArray
     lateral_force_N: NDArray
-    carbody_vertical_acceleration: NDArray  # (n_t, n_cars, 2): above front, rear bogie
+    carbody_vertical_acceleration: NDArray  # (n_t, n_cars, 3): above front, rear bogie, CoG
     carbody_lateral_acceleration: NDArray
 
 
@@ -253,8 +253,8 @@ class _Recorder:
             "v": np.zeros((n_rec, n_obs)),
             "p": np.zeros((n_rec, n_ws, 2)),
             "q": np.zeros((n_rec, n_ws, 2)),
-            "cv": np.zeros((n_rec, n_cars, 2)),
-            "cl": np.zeros((n_rec, n_cars, 2)),
+            "cv": np.zeros((n_rec, n_cars, 3)),
+            "cl": np.zeros((n_rec, n_cars, 3)),
         }
         rec["p"][0] = p0
         dofs = train.dofs
@@ -265,7 +265,8 @@ class _Recorder:
         return cls(rec, observe, train, carbody)
 
     def store(self, i: int, t: float, state: NewmarkState, p, q, qdd) -> None:
-        """Row i: observed structure, wheel forces, carbody accelerations over both bogies."""
+        """Row i: observed structure, wheel forces, carbody accelerations over both bogies
+        and at the carbody's centre of gravity."""
         rec, obs = self.rec, self.observe
         l_c = self.train.bogie_half_distances_m  # (n_cars,), each car's own
         rec["t"][i] = t
@@ -274,8 +275,9 @@ class _Recorder:
         rec["p"][i] = p
         rec["q"][i] = q
         zc, pitch, yc, yaw = (qdd[d] for d in self.carbody)
-        rec["cv"][i] = np.column_stack([zc - l_c * pitch, zc + l_c * pitch])
-        rec["cl"][i] = np.column_stack([yc + l_c * yaw, yc - l_c * yaw])
+        # above the front and the rear bogie centre, and at the carbody's centre of gravity
+        rec["cv"][i] = np.column_stack([zc - l_c * pitch, zc + l_c * pitch, zc])
+        rec["cl"][i] = np.column_stack([yc + l_c * yaw, yc - l_c * yaw, yc])
 
     def history(self) -> FullHistory:
         r = self.rec

@@ -198,7 +198,7 @@ def _simple_history(part: TrainPart, ctx: RunContext, loads: NDArray, carbody, *
     """Run the simple-vehicle kernel; each axle is two wheels carrying half its force.
 
     ``carbody(acceleration)`` maps the kernel's (n_t, n_axles) vehicle accelerations to the
-    (n_t, n_cars, 2) carbody record; ``kw`` are the kernel's load arguments.
+    (n_t, n_cars, 3) carbody record (front, rear, CoG); ``kw`` are the kernel's load arguments.
     """
     offsets = part.axle_offsets_m
     hist = simulate_simple(
@@ -234,7 +234,7 @@ def _simulate_moving_force(part: TrainPart, ctx: RunContext) -> RunHistory:
     """Moving forces: no carbody, recorded as one 'car' of zeros (the schema has a car dim)."""
     loads = np.asarray(part.vehicle.axle_loads_N, dtype=float)
     return _simple_history(
-        part, ctx, loads, lambda acc: np.zeros((acc.shape[0], 1, 2)), axle_loads_N=loads
+        part, ctx, loads, lambda acc: np.zeros((acc.shape[0], 1, 3)), axle_loads_N=loads
     )
 
 
@@ -245,7 +245,7 @@ def _simulate_sprung_mass(part: TrainPart, ctx: RunContext) -> RunHistory:
         part,
         ctx,
         np.full(n_ax, sm.sprung_mass_kg * GRAVITY_M_PER_S2),
-        lambda acc: np.repeat(acc[:, :, None], 2, axis=2),
+        lambda acc: np.repeat(acc[:, :, None], 3, axis=2),  # the mass is the carbody
         sprung_mass_kg=np.full(n_ax, sm.sprung_mass_kg),
         stiffness_N_per_m=np.full(n_ax, sm.stiffness_N_per_m),
         damping_N_s_per_m=np.full(n_ax, sm.damping_N_s_per_m),
