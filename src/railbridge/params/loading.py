@@ -236,6 +236,46 @@ def _resolve_profile(merged: dict[str, Any], source: str, base_dir: Path | None)
     merged["irregularity"] = {**irr, "file": str(path.resolve()), "file_sha256": digest}
 
 
+#: What ``[bridge] supports = "simple"`` means: the idealised simply supported beam of
+#: verification and comparisons (bearing plane at the centroid, rigid piers, no overhang,
+#: rigid bearings without damping). The span is the girder length.
+SIMPLE_SUPPORTS: dict[str, dict[str, Any]] = {
+    "bridge": {"centroid_to_bearing_m": 0.0, "piers": "rigid"},
+    "bearings": {
+        "law": "linear",
+        "longitudinal_stiffness_N_per_m": 1e13,
+        "lateral_stiffness_N_per_m": 1e13,
+        "vertical_stiffness_N_per_m": 1e13,
+    },
+}
+
+
+def _apply_simple_supports(data: Mapping[str, Any], source: str) -> dict[str, Any]:
+    """``data`` with the keys ``supports = "simple"`` stands for set (SIMPLE_SUPPORTS).
+
+    A key the user gave with another value is a contradiction and refused; the same value
+    (as in a stored, resolved scenario) is accepted.
+    """
+    bridge = data.get("bridge")
+    if not isinstance(bridge, Mapping) or bridge.get("supports") != "simple":
+        return dict(data)
+    out = dict(data)
+    implied = {table: dict(values) for table, values in SIMPLE_SUPPORTS.items()}
+    girder = bridge.get("girder_length_m", _default_dict()["bridge"]["girder_length_m"])
+    implied["bridge"]["span_length_m"] = girder
+    for table, values in implied.items():
+        given = dict(out.get(table, {})) if isinstance(out.get(table), Mapping) else {}
+        for key, value in values.items():
+            if key in given and given[key] != value:
+                raise InputError(
+                    f"{source}: {table}.{key} = {given[key]!r} contradicts bridge.supports = "
+                    f"'simple', which sets {key} = {value!r}; allowed: remove the key, or "
+                    "supports = 'bearings'"
+                )
+        out[table] = {**given, **values}
+    return out
+
+
 def scenario_from_dict(
     data: Mapping[str, Any], *, source: str = "<dict>", base_dir: str | Path | None = None
 ) -> Scenario:
@@ -256,7 +296,7 @@ def scenario_from_dict(
     InputError
         One line naming the source, the key, the value and what is allowed.
     """
-    merged = _deep_merge(_default_dict(), data)
+    merged = _deep_merge(_default_dict(), _apply_simple_supports(data, source))
     base = Path(base_dir) if base_dir is not None else None
     _resolve_vehicle(merged, source, base)
     _resolve_profile(merged, source, base)

@@ -256,6 +256,8 @@ class BridgeConfig(_Record):
     pier_youngs_modulus_Pa: PositiveFloat
     pier_density_kg_per_m3: PositiveFloat
     piers: Literal["beam", "rigid"]
+    # "simple": the idealised simply supported beam (the loader sets the keys of SIMPLE_SUPPORTS)
+    supports: Literal["bearings", "simple"]
 
     @model_validator(mode="after")
     def _span_fits_girder(self) -> BridgeConfig:
