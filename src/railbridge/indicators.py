@@ -16,7 +16,8 @@ global registry.
 Limits are the values the tables have always shown: Q/P 0.8 and ΔP/P 0.6 (TB 10621-2014 /
 EN 14363 style safety limits, parameters.md §6), carbody 1.3 m/s² vertical and 1.0 m/s²
 lateral (comfort, parameters.md §6), deck acceleration 5 m/s² (EN 1990 A2.4.4.2.1, direct
-fastening). Track-type and axle-load dependent limits belong to the scenario's case.
+fastening). The case's own limits (deck acceleration by track type, wheelset lateral force
+by axle load) and the verdicts are :func:`case_limits` and :func:`case_verdicts`.
 """
 
 from __future__ import annotations
@@ -32,13 +33,17 @@ from railbridge.indices import STANDARD_GRAVITY
 
 __all__ = [
     "INDICATORS",
+    "NOT_PRODUCED",
     "Group",
     "Indicator",
     "Reduction",
     "by_group",
+    "case_limits",
+    "case_verdicts",
     "find_indicator",
     "indicator_table",
     "summarise",
+    "verdict_attrs",
 ]
 
 
@@ -265,16 +270,113 @@ def summarise(
     }
 
 
-def indicator_table(ds: xr.Dataset, indicators: Sequence[Indicator] = INDICATORS) -> str:
-    """The ``railbridge run`` table: label, value in display units, unit, limit."""
-    lines = [f"{'indicator':28s} {'value':>12s}  {'unit':5s} {'limit':>7s}"]
+#: Deck-acceleration limits of EN 1990 A2.4.4.2.1(4), m/s²: ballasted track, and direct
+#: fastening (slab track; a bare girder is taken as such).
+DECK_ACCELERATION_LIMIT_BALLASTED = 3.5
+DECK_ACCELERATION_LIMIT_DIRECT = 5.0
+
+#: Indicators a train model cannot produce (its result holds zeros there): moving forces
+#: have no vehicle and no lateral force, a sprung mass has no lateral dynamics.
+NOT_PRODUCED = {
+    "moving_force": (
+        "max_derailment_factor",
+        "max_wheel_unloading_rate",
+        "max_wheelset_lateral_force",
+        "max_carbody_vertical_acceleration",
+        "max_carbody_lateral_acceleration",
+        "max_carbody_vertical_acceleration_cog",
+        "max_carbody_lateral_acceleration_cog",
+    ),
+    "sprung_mass": (
+        "max_derailment_factor",
+        "max_wheelset_lateral_force",
+        "max_carbody_lateral_acceleration",
+        "max_carbody_lateral_acceleration_cog",
+    ),
+    "full": (),
+}
+
+
+def case_limits(
+    track_model: str, min_static_axle_load_N: float, indicators: Sequence[Indicator] = INDICATORS
+) -> dict[str, float | None]:
+    """The limit of each indicator for one case, in display units (None: no limit).
+
+    As the registry's, except the deck acceleration, 3.5 m/s² on ballasted track and 5.0
+    m/s² otherwise (EN 1990 A2.4.4.2.1(4)), and the wheelset lateral force, 10 + P₀/3 kN
+    with P₀ the static axle load in kN (Prud'homme, EN 14363; the lightest axle's, which
+    gives the lowest limit).
+    """
+    limits: dict[str, float | None] = {ind.name: ind.limit for ind in indicators}
+    limits["max_midspan_vertical_acceleration"] = (
+        DECK_ACCELERATION_LIMIT_BALLASTED
+        if track_model == "ballasted"
+        else DECK_ACCELERATION_LIMIT_DIRECT
+    )
+    limits["max_wheelset_lateral_force"] = 10.0 + min_static_axle_load_N / 1e3 / 3.0
+    return limits
+
+
+def case_verdicts(
+    ds: xr.Dataset, track_model: str, train_model: str, indicators: Sequence[Indicator] = INDICATORS
+) -> dict[str, tuple[float | None, str]]:
+    """(limit, verdict) of each indicator: "pass", "fail", "n/a" (not produced) or "-" (no
+    limit). Limits in display units (:func:`case_limits`)."""
+    wheel = np.asarray(ds["static_wheel_load"].values, dtype=float)
+    axle = wheel.reshape(-1, 2).sum(axis=1) if wheel.size % 2 == 0 else wheel
+    limits = case_limits(track_model, float(axle.min()), indicators)
+    out: dict[str, tuple[float | None, str]] = {}
     for ind in indicators:
         if ind.name not in ds:
             continue
+        limit = limits.get(ind.name)
+        if ind.name in NOT_PRODUCED.get(train_model, ()):
+            out[ind.name] = (limit, "n/a")
+        elif limit is None:
+            out[ind.name] = (None, "-")
+        else:
+            value = float(ds[ind.name]) * ind.display_scale
+            out[ind.name] = (limit, "pass" if value <= limit else "fail")
+    return out
+
+
+def verdict_attrs(ds: xr.Dataset, track_model: str, train_model: str) -> dict[str, object]:
+    """Result attrs: ``limit_<name>`` (display units) and ``verdict_<name>`` per indicator,
+    and ``verdict`` = "fail" if any indicator fails, else "pass"."""
+    attrs: dict[str, object] = {}
+    verdicts = case_verdicts(ds, track_model, train_model)
+    for name, (limit, verdict) in verdicts.items():
+        if limit is not None:
+            attrs[f"limit_{name}"] = float(limit)
+        attrs[f"verdict_{name}"] = verdict
+    attrs["verdict"] = "fail" if any(v == "fail" for _, v in verdicts.values()) else "pass"
+    return attrs
+
+
+def indicator_table(ds: xr.Dataset, indicators: Sequence[Indicator] = INDICATORS) -> str:
+    """The ``railbridge run`` table: label, value in display units, unit, limit, verdict.
+
+    Limits and verdicts are the case's (``limit_*`` / ``verdict_*`` attrs of the result,
+    :func:`verdict_attrs`); a result without them shows the registry's limits.
+    """
+    head = f"{'indicator':28s} {'value':>12s}  {'unit':5s} {'limit':>7s}  verdict"
+    lines = [head]
+    for ind in indicators:
+        if ind.name not in ds:
+            continue
+        verdict = str(ds.attrs.get(f"verdict_{ind.name}", ""))
+        limit = ds.attrs.get(f"limit_{ind.name}", ind.limit if not verdict else None)
+        lim = f"{float(limit):.4g}" if limit is not None else "-"
+        if verdict == "n/a":
+            lines.append(f"{ind.label:28s} {'n/a':>12s}  {ind.display_units:5s} {lim:>7s}  n/a")
+            continue
         value = float(ds[ind.name]) * ind.display_scale
-        lim = f"{ind.limit:g}" if ind.limit is not None else "-"
-        lines.append(f"{ind.label:28s} {value:12.5g}  {ind.display_units:5s} {lim:>7s}")
+        lines.append(
+            f"{ind.label:28s} {value:12.5g}  {ind.display_units:5s} {lim:>7s}  {verdict}".rstrip()
+        )
         if ind.in_g:
             g = float(ds[ind.name]) / STANDARD_GRAVITY
             lines.append(f"{'  (' + ind.label.removesuffix(' acc.') + ', in g)':28s} {g:12.5g}  g")
+    if "verdict" in ds.attrs:
+        lines.append(f"verdict: {ds.attrs['verdict']} (limits of this case: docs/solver.md)")
     return "\n".join(lines)

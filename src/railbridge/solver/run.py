@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
+from railbridge.indicators import verdict_attrs
 from railbridge.irregularity.build import track_irregularity
 from railbridge.irregularity.samples import IrregularitySample
 from railbridge.params.scenario import Scenario
@@ -150,7 +151,11 @@ def run_scenario(
     report(0)  # set-up done
     history = model.simulate(train, context)
     result = assemble_result(history, structure, scenario, plan.decimate)
-    return _with_passage_times(result, structure, plan, train.axle_offsets_m, scenario)
+    result = _with_passage_times(result, structure, plan, train.axle_offsets_m, scenario)
+    result.attrs.update(
+        verdict_attrs(result, scenario.track.model.value, scenario.train.model.value)
+    )
+    return result
 
 
 def _with_passage_times(

@@ -1,0 +1,40 @@
+"""Limits that fit the case and a verdict per indicator (issue 14 item 3)."""
+
+from __future__ import annotations
+
+import pytest
+
+from railbridge.indicators import case_limits, indicator_table
+from railbridge.params import scenario_from_dict
+from railbridge.solver.run import run_scenario
+
+
+def test_case_limits_follow_the_track_and_the_axle_load():
+    slab = case_limits("slab", 150e3)
+    ballasted = case_limits("ballasted", 150e3)
+    # EN 1990 A2.4.4.2.1(4): 3.5 m/s² on ballasted track, 5.0 m/s² with direct fastening
+    assert slab["max_midspan_vertical_acceleration"] == 5.0
+    assert ballasted["max_midspan_vertical_acceleration"] == 3.5
+    # Prud'homme: 10 + P0/3 kN, P0 the axle load in kN
+    assert slab["max_wheelset_lateral_force"] == pytest.approx(60.0)
+    assert slab["max_derailment_factor"] == 0.8 and slab["max_wheel_unloading_rate"] == 0.6
+
+
+def test_a_moving_force_run_shows_na_where_it_has_no_vehicle_and_a_verdict_elsewhere():
+    sc = scenario_from_dict(
+        {
+            "train": {"model": "moving_force", "vehicle": "hslm_a1"},
+            "track": {"model": "ballasted"},
+            "irregularity": {"spectrum": "none"},
+        }
+    )
+    ds = run_scenario(sc)
+    assert ds.attrs["verdict_max_derailment_factor"] == "n/a"
+    assert ds.attrs["verdict_max_carbody_vertical_acceleration"] == "n/a"
+    assert ds.attrs["limit_max_midspan_vertical_acceleration"] == 3.5
+    assert ds.attrs["verdict_max_midspan_vertical_acceleration"] in ("pass", "fail")
+    assert ds.attrs["verdict_max_midspan_vertical_displacement"] == "-"  # no limit
+    table = indicator_table(ds)
+    row = next(line for line in table.splitlines() if line.startswith("derailment factor"))
+    assert "n/a" in row and "0.8" in row
+    assert table.splitlines()[-1].startswith("verdict: ")
