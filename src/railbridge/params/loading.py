@@ -123,14 +123,29 @@ def _allowed_keys(data_schema: type[Scenario], loc: tuple[int | str, ...]) -> li
     return sorted(model.model_fields)
 
 
-def _error_line(source: str, exc: ValidationError, data: Mapping[str, Any]) -> str:
-    """One line for the first validation error: file, key, value, what is allowed."""
+def _error_line(
+    source: str,
+    exc: ValidationError,
+    data: Mapping[str, Any],
+    *,
+    skip: int = 0,
+    schema: Any = Scenario,
+    what: str = "scenario",
+) -> str:
+    """One line for the first validation error: file, key, value, what is allowed.
+
+    ``skip`` drops leading location parts (a discriminated union's tag); ``schema`` lists
+    the allowed keys for an unknown one (None: point to the docs); ``what`` names the
+    record in a cross-key message.
+    """
     err = exc.errors(include_url=False)[0]
-    loc = tuple(err["loc"])
+    loc = tuple(err["loc"])[skip:]
     key = _format_loc(loc)
     kind = err["type"]
     if kind == "extra_forbidden":
-        allowed = _allowed_keys(Scenario, loc[:-1])
+        if schema is None:
+            return f"{source}: unknown key '{key}' (docs/{what}.md lists the keys)"
+        allowed = _allowed_keys(schema, loc[:-1])
         table = _format_loc(loc[:-1]) or "top level"
         hint = f"; allowed keys in [{table}]: {', '.join(allowed)}" if allowed else ""
         return f"{source}: unknown key '{key}'{hint}"
@@ -141,7 +156,7 @@ def _error_line(source: str, exc: ValidationError, data: Mapping[str, Any]) -> s
     if kind == "value_error":
         # our own model validators already phrase the value and what is allowed
         msg = msg.removeprefix("Value error, ")
-        where = f"[{key}]" if key else "scenario"
+        where = f"[{key}]" if key else what
         return f"{source}: {where}: {msg}"
     shown = repr(value) if found else "<absent>"
     allowed = msg.removeprefix("Input should be ").removeprefix("input should be ")

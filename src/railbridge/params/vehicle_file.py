@@ -156,14 +156,20 @@ class GeometrySpec(_Record):
     carbody_cog_offset_y_m: float
 
 
-class FullVehicleSpec(_Record):
-    """``kind = "full"``: the 35-DOF vehicle (carbody, two bogies, four wheelsets)."""
+class _VehicleHead(_Record):
+    """The keys every vehicle file has (docs/vehicle.md)."""
 
     schema_version: Literal[1]
-    kind: Literal["full"]
+    kind: str  # each kind narrows it to its Literal (and keeps its place, second)
     name: Name
     description: str = ""
     sources: tuple[str, ...] = ()
+
+
+class FullVehicleSpec(_VehicleHead):
+    """``kind = "full"``: the 35-DOF vehicle (carbody, two bogies, four wheelsets)."""
+
+    kind: Literal["full"]
     carbody: RigidBodySpec
     bogie_frame: RigidBodySpec
     wheelset: RigidBodySpec
@@ -172,14 +178,10 @@ class FullVehicleSpec(_Record):
     geometry: GeometrySpec
 
 
-class SprungMassSpec(_Record):
+class SprungMassSpec(_VehicleHead):
     """``kind = "sprung_mass"``: a mass on a spring and damper over a massless wheel."""
 
-    schema_version: Literal[1]
     kind: Literal["sprung_mass"]
-    name: Name
-    description: str = ""
-    sources: tuple[str, ...] = ()
     sprung_mass_kg: PositiveFloat
     stiffness_N_per_m: PositiveFloat
     damping_N_s_per_m: NonNegativeFloat
@@ -188,14 +190,10 @@ class SprungMassSpec(_Record):
     unsprung_mass_kg: Annotated[float, Field(ge=0.0, le=0.0)] = 0.0
 
 
-class MovingForceSpec(_Record):
+class MovingForceSpec(_VehicleHead):
     """``kind = "moving_force"``: constant axle loads at offsets behind the leading axle."""
 
-    schema_version: Literal[1]
     kind: Literal["moving_force"]
-    name: Name
-    description: str = ""
-    sources: tuple[str, ...] = ()
     axle_offsets_m: Annotated[tuple[Annotated[float, Field(le=0.0)], ...], Field(min_length=1)]
     axle_loads_N: Annotated[tuple[PositiveFloat, ...], Field(min_length=1)]
 
@@ -243,32 +241,10 @@ def vehicle_spec_from_dict(data: dict[str, Any], *, source: str) -> Any:
         # JSON mode, as for scenarios: strict types, arrays accepted for tuples
         return _ADAPTER.validate_json(json.dumps(data))
     except ValidationError as exc:
-        # strip the discriminator tag pydantic puts first in each location
-        errors = exc.errors(include_url=False)
-        loc = tuple(errors[0]["loc"])[1:] if errors[0]["loc"][:1] == (kind,) else None
-        if loc is not None:
-            return _raise_at(source, exc, data, loc)
-        raise InputError(_error_line(source, exc, data)) from None
-
-
-def _raise_at(source: str, exc: ValidationError, data: dict, loc: tuple) -> Any:
-    from railbridge.params.loading import _format_loc, _lookup
-
-    err = exc.errors(include_url=False)[0]
-    key = _format_loc(loc)
-    kind = err["type"]
-    if kind == "extra_forbidden":
-        raise InputError(f"{source}: unknown key '{key}' (docs/vehicle.md lists the keys)")
-    if kind == "missing":
-        raise InputError(f"{source}: missing key '{key}'")
-    msg = err["msg"]
-    if kind == "value_error":
-        where = f"[{key}]" if key else "vehicle"
-        raise InputError(f"{source}: {where}: {msg.removeprefix('Value error, ')}")
-    found, value = _lookup(data, loc)
-    shown = repr(value) if found else "<absent>"
-    allowed = msg.removeprefix("Input should be ").removeprefix("input should be ")
-    raise InputError(f"{source}: {key} = {shown}: allowed: {allowed}")
+        # pydantic puts the discriminator tag first in each location: skip it
+        tagged = exc.errors(include_url=False)[0]["loc"][:1] == (kind,)
+        line = _error_line(source, exc, data, skip=int(tagged), schema=None, what="vehicle")
+        raise InputError(line) from None
 
 
 def load_vehicle_file(path: str | Path) -> Any:

@@ -36,7 +36,7 @@ from railbridge.solver.reduced_track import RailSupport, boef_support
 from railbridge.track.builder import DeckLine, fe_extent
 from railbridge.track.no_track import TRACKLESS_GIRDER_ELEMENT_M
 from railbridge.track.rail import rail_by_name
-from railbridge.vehicle import moving_forces_from_train, train_from_config
+from railbridge.vehicle import Train, moving_forces_from_train, train_from_config
 from railbridge.vehicle.catalog import LIBRARY_NAMES, resolve_vehicle, vehicle_kind
 
 __all__ = [
@@ -183,8 +183,9 @@ def check_irregularity(scenario: Scenario, plan: RunPlan, offsets_m: NDArray) ->
         )
 
 
-def check_vehicle(scenario: Scenario) -> None:
-    """Refuse a vehicle the train model cannot run (one line, exit status 2).
+def check_vehicle(scenario: Scenario) -> Train | None:
+    """Refuse a vehicle the train model cannot run (one line, exit status 2); the full
+    vehicle's train, built once here (None for the simplified vehicles).
 
     A library name must exist and a definition's ``kind`` must suit ``train.model``; the
     vehicle object is built once, so that its cross-field checks (a wheelset CoG at the
@@ -218,20 +219,21 @@ def check_vehicle(scenario: Scenario) -> None:
     name = cfg.vehicle if isinstance(cfg.vehicle, str) else cfg.vehicle.name
     try:
         resolve_vehicle(cfg.vehicle)
-        if kind == "full":
-            train_from_config(cfg)  # the car length must exceed the car's axle span
+        # the car length must exceed the car's axle span, a formation shares one wheel geometry
+        return train_from_config(cfg) if kind == "full" else None
     except ValueError as exc:
         raise InputError(f"[train] vehicle {name!r}: {exc}") from None
 
 
-def axle_offsets(scenario: Scenario) -> NDArray:
-    """Axle positions behind the leading axle (≤ 0), as the run's train model builds them."""
+def axle_offsets(scenario: Scenario, train: Train | None = None) -> NDArray:
+    """Axle positions behind the leading axle (≤ 0), as the run's train model builds them
+    (``train``: the scenario's full-vehicle train, if already built)."""
     cfg = scenario.train
     if cfg.model is TrainModel.SPRUNG_MASS:
         return -cfg.car_length_m * np.arange(cfg.n_cars)
     if vehicle_kind(cfg.vehicle) == "moving_force":
         return np.asarray(resolve_vehicle(cfg.vehicle).axle_offsets_m, dtype=float)
-    train = train_from_config(cfg)
+    train = train if train is not None else train_from_config(cfg)
     if cfg.model is TrainModel.MOVING_FORCE:
         return np.asarray(moving_forces_from_train(train).axle_offsets_m, dtype=float)
     return np.asarray(train.axle_offsets_m, dtype=float).ravel()
@@ -392,7 +394,7 @@ def preflight(scenario: Scenario, *, max_memory_bytes: float | None = None) -> R
         that would need more memory than ``max_memory_bytes`` (default:
         :func:`railbridge.cost.memory_limit_bytes`).
     """
-    check_vehicle(scenario)
+    train = check_vehicle(scenario)
     track = scenario.track
     if track.model is not TrackModel.NONE and track.fe_blend_length_m > track.fe_approach_length_m:
         raise InputError(
@@ -402,7 +404,6 @@ def preflight(scenario: Scenario, *, max_memory_bytes: float | None = None) -> R
     if scenario.train.model is TrainModel.FULL:
         from railbridge.solver.trains import wheel_rail_law  # trains imports this module
 
-        train = train_from_config(scenario.train)
         check_full_time_step(
             scenario.run.time_step_s,
             wheel_rail_law(scenario, train),
@@ -411,8 +412,9 @@ def preflight(scenario: Scenario, *, max_memory_bytes: float | None = None) -> R
         )
     else:
         check_simple_time_step(scenario)
-    estimate = estimate_run(scenario)
-    check_irregularity(scenario, estimate.plan, axle_offsets(scenario))
+    offsets = axle_offsets(scenario, train)
+    estimate = estimate_run(scenario, offsets)
+    check_irregularity(scenario, estimate.plan, offsets)
     check_memory(
         f"this run ({estimate.plan.n_steps:,} steps of {scenario.run.time_step_s:g} s, "
         f"≈ {estimate.n_dofs:,} structural DOFs)",

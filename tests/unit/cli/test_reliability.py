@@ -230,17 +230,18 @@ def test_reliability_doc_has_no_row_the_matrix_lacks():
     assert set(_doc_rows()) == {r.id for r in MATRIX}
 
 
-def test_scenario_check_refuses_a_too_large_time_step_before_any_build(tmp_path):
-    """Issue 12 item 4: the Δt limit is checked in a fraction of the old 8 s set-up."""
+def test_run_refuses_a_too_large_time_step_before_any_build(tmp_path, monkeypatch):
+    """Issue 12 item 4: the Δt limit is checked before the structure is built (it used to
+    come after 8 s of set-up). A build would raise here, so exit 2 proves none happened."""
+
+    def no_build(*args, **kwargs):
+        raise AssertionError("the structure was built before the time-step check")
+
+    monkeypatch.setattr("railbridge.solver.run.build_structure", no_build)
     path = tmp_path / "s.toml"
     path.write_text(_toml("[run]\ntime_step_s = 5e-4\noutput_interval_s = 1e-3\n"))
-    t0 = time.perf_counter()
     result = CliRunner().invoke(main, ["run", str(path), "-o", str(tmp_path / "r.nc")])
-    elapsed = time.perf_counter() - t0
-    assert result.exit_code == 2
-    # not a timing assertion of speed: a build of the structure alone takes > 0.3 s, so a
-    # refusal in well under 3 s shows that nothing was built (5x margin for a loaded host)
-    assert elapsed < 3.0, elapsed
+    assert result.exit_code == 2 and "accuracy limit" in result.stderr
 
 
 def test_ctrl_c_exits_130_and_leaves_no_temporary_file(tmp_path):
