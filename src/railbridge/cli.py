@@ -558,6 +558,15 @@ def _register_assess() -> None:
 _register_assess()
 
 
+def _register_identify() -> None:
+    from railbridge.identify.cli import identify
+
+    main.add_command(identify)
+
+
+_register_identify()
+
+
 @main.group()
 def vehicle() -> None:
     """Vehicles: the library, vehicle files, natural frequencies on rigid track."""

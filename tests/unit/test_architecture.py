@@ -39,6 +39,7 @@ LAYERS = {
     "plot": 6,
     "study": 7,
     "assess": 7,  # the design assessment: the fast modal path, sweeps, EN checks, report
+    "identify": 7,  # bearing damage identification: modal forward model, OMA, posterior
     "cli": 8,
 }
 #: Same-layer imports that are allowed: the indicator registry uses the gravity constant.

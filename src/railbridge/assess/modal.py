@@ -68,6 +68,7 @@ __all__ = [
     "ModalModel",
     "ModalResponse",
     "TrainLines",
+    "damped_basis",
     "modal_model",
     "respond",
     "train_lines",
@@ -151,6 +152,14 @@ def _with_damper_vectors(structure: Structure, factor, phi: NDArray) -> tuple[ND
     m_r = basis.T @ (m_mat @ basis)  # I up to round-off; solved with it, not assumed
     lam, rot = sla.eigh(0.5 * (k_r + k_r.T), 0.5 * (m_r + m_r.T))
     return lam, basis @ rot
+
+
+def damped_basis(structure: Structure, cutoff_Hz: float) -> tuple[NDArray, NDArray]:
+    """(ω², Ψ): the modes below ``cutoff_Hz`` widened by the bearing dampers' static shapes
+    (:func:`_with_damper_vectors`), M-orthonormal with Ψᵀ K Ψ = diag(ω²)."""
+    _, _, phi = _modes_below(structure, cutoff_Hz)
+    factor = factor_spd(sp.csc_array(structure.stiffness), "auto")
+    return _with_damper_vectors(structure, factor, phi)
 
 
 def _lines(geometry: TrackGeometry, x: NDArray, columns: NDArray) -> NDArray:

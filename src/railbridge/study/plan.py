@@ -42,7 +42,7 @@ __all__ = [
 #: that editing the study layer, the plots, the CLI or the assessment (which no run
 #: imports; its caches add its own files: :func:`railbridge.assess.assessment.
 #: assess_fingerprint`) does not invalidate finished cases.
-_NOT_COMPUTING = ("study", "plot", "cli.py", "assess")
+_NOT_COMPUTING = ("study", "plot", "cli.py", "assess", "identify")
 
 #: Most cases a study may have. Planning resolves and hashes every case (≈ 1 ms each) and a
 #: coupled run costs ≈ 30 s of a core, so 100,000 cases are ≈ 35 core-days already; a larger

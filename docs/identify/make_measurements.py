@@ -1,0 +1,103 @@
+"""Make the blind test's measurement files from coupled runs (issue 17).
+
+Each measurement is a ``railbridge run`` of the default bridge with one damage case and rate,
+a track seed the identification never sees, and a long run-out (free vibration), reduced to
+a few channels with Gaussian sensor noise, *without* the stored scenario (which would give
+the truth away). What the identification may know is written as attributes:
+``train_exit_time_s``, ``train_speed_km_per_h`` and each channel's ``noise_sd``. The truth
+goes to ``truth.json`` beside the files, which only the scoring reads.
+
+    python docs/identify/make_measurements.py RESULT.nc OUT.nc --noise 0.02 --seed 5
+    python docs/identify/make_measurements.py --blind OUT_DIR      # every case at 40/80 %
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import subprocess
+import tomllib
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+#: The sensor set of the blind test: two mid-span accelerometers and the fixed bearing's
+#: longitudinal force (the only channel that sees the x-damage mode well).
+CHANNELS = {
+    "bridge_midspan_vertical_acceleration": None,
+    "bridge_midspan_lateral_acceleration": None,
+    "bearing_force": ["span1.fixed.x"],
+}
+RUN_OUT_S = 3.0
+#: Track seeds of the blind runs: far from the defaults (20221128 …) and from any test's.
+BLIND_SEEDS = {(c, r): 900_000 + 10 * c + int(10 * r) for c in range(1, 9) for r in (0.4, 0.8)}
+
+
+def measurement_from_result(result: Path, out: Path, *, noise: float, seed: int) -> Path:
+    """Reduce a result to CHANNELS, add noise of ``noise`` × each channel's free-decay RMS."""
+    with xr.open_dataset(result, engine="h5netcdf") as opened:
+        ds = opened.load()
+    sc = tomllib.loads(ds.attrs["scenario"])
+    t = ds["time"].values
+    exit_s = float(t[-1] - sc["run"]["run_out_time_s"])
+    rng = np.random.default_rng(seed)
+    out_vars = {}
+    for name, sel in CHANNELS.items():
+        var = ds[name] if sel is None else ds[name].sel(bearing=sel)
+        free = var.values[:, t >= exit_s]
+        rms = np.sqrt(np.mean((free - free.mean(axis=1, keepdims=True)) ** 2))
+        sd = noise * float(rms)
+        noisy = var.copy(data=var.values + sd * rng.standard_normal(var.shape))
+        noisy.attrs = {**var.attrs, "noise_sd": sd}
+        out_vars[name] = noisy
+    m = xr.Dataset(out_vars)
+    m.attrs = {
+        "train_exit_time_s": exit_s,
+        "train_speed_km_per_h": float(sc["train"]["speed_km_per_h"]),
+        "source": "railbridge run, reduced by docs/identify/make_measurements.py",
+    }
+    m.to_netcdf(out, engine="h5netcdf")
+    return out
+
+
+def _blind(out_dir: Path, noise: float) -> None:
+    out_dir.mkdir(parents=True, exist_ok=True)
+    truth = {}
+    cells = [(0, 0.0), *sorted(BLIND_SEEDS)]
+    for k, (case, rate) in enumerate(cells):
+        seed = BLIND_SEEDS.get((case, rate), 900_001)
+        name = f"m{k:02d}"
+        toml = out_dir / f"{name}.toml"
+        damage = f"[[damage]]\ncase = {case}\nrate = {rate}\n" if case else ""
+        toml.write_text(
+            f"schema_version = 1\n[run]\nseed = {seed}\nrun_out_time_s = {RUN_OUT_S}\n"
+            f"[train]\nn_cars = 1\n{damage}",
+            encoding="utf-8",
+        )
+        result = out_dir / f"{name}_run.nc"
+        if not result.exists():
+            subprocess.run(
+                ["railbridge", "run", str(toml), "-o", str(result), "--quiet"], check=True
+            )
+        measurement_from_result(result, out_dir / f"{name}.nc", noise=noise, seed=1000 + k)
+        truth[name] = {"case": case, "rate": rate}
+    (out_dir / "truth.json").write_text(json.dumps(truth, indent=1), encoding="utf-8")
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("result", nargs="?", type=Path)
+    ap.add_argument("out", nargs="?", type=Path)
+    ap.add_argument("--noise", type=float, default=0.02)
+    ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--blind", type=Path, help="make every blind measurement in this folder")
+    a = ap.parse_args()
+    if a.blind:
+        _blind(a.blind, a.noise)
+    else:
+        measurement_from_result(a.result, a.out, noise=a.noise, seed=a.seed)
+
+
+if __name__ == "__main__":
+    main()

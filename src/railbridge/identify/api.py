@@ -1,0 +1,127 @@
+"""``railbridge identify``: from a measurement file to a verdict on the bearings.
+
+The steps (docs/identify.md): read the measurement (:mod:`.measurement`); identify the modes
+of its free decay after the train's exit by ERA (:mod:`.oma`); build the hypotheses' modal
+table of the identification scenario's bridge at the measured train speed (:mod:`.forward`,
+:mod:`.table`); the posterior over case and rate and its verdict (:mod:`.inverse`); the
+identifiability map of the measured channels (:mod:`.design`), which says what the missing
+channels cost.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from functools import lru_cache
+
+import numpy as np
+from numpy.typing import NDArray
+
+from railbridge.identify.design import Identifiability, identifiability
+from railbridge.identify.forward import modal_basis, scenario_with_damage
+from railbridge.identify.inverse import SHAPE_SHARE, Posterior, Verdict, posterior, verdict
+from railbridge.identify.measurement import Measurement
+from railbridge.identify.oma import IdentifiedMode, free_decay_modes
+from railbridge.identify.table import F_MAX_HZ, Channel, ModalTable, channel_shapes, modal_table
+from railbridge.params.scenario import Scenario
+
+__all__ = ["F_MIN_HZ", "Identification", "channel_weights", "hypothesis_table", "identify"]
+
+#: Lowest frequency of the modal analysis (below the lowest family, 3.9 Hz, by a wide margin).
+F_MIN_HZ = 1.0
+
+
+@dataclass(frozen=True)
+class Identification:
+    """Everything an identification found, for the text, the report and the tests."""
+
+    measurement: Measurement
+    scenario: Scenario
+    modes: tuple[IdentifiedMode, ...]
+    table: ModalTable
+    shapes: NDArray  # predicted channel signals (case, rate, family, channel)
+    posterior: Posterior
+    verdict: Verdict
+    design: Identifiability | None
+    noise_ratio: float
+
+    def matched_families(self) -> tuple[str | None, ...]:
+        """Family of each measured mode at the most probable hypothesis (None: spurious)."""
+        if self.verdict.intact:
+            ci, ri = 0, 0
+        else:
+            ci, ri = np.unravel_index(
+                int(np.argmax(self.posterior.probability)), self.posterior.probability.shape
+            )
+        fam = self.posterior.assignment[ci, ri]
+        return tuple(self.table.families[j] if j >= 0 else None for j in fam)
+
+
+def hypothesis_table(scenario: Scenario, speed_km_per_h: float | None) -> ModalTable:
+    """The modal table of ``scenario``'s intact bridge with the train at the given speed
+    (≈ 13 s; kept for the process, keyed by the resolved scenario)."""
+    base = scenario_with_damage(scenario, (), speed_km_per_h=speed_km_per_h)
+    return _table_of(base.model_dump_json())
+
+
+@lru_cache(maxsize=4)
+def _table_of(scenario_json: str) -> ModalTable:
+    return modal_table(modal_basis(Scenario.model_validate_json(scenario_json)))
+
+
+def channel_weights(measurement: Measurement, free: NDArray) -> NDArray:
+    """1 / noise of each channel where given, else 1 / RMS of its free decay."""
+    rms = np.sqrt(np.mean((free - free.mean(axis=1, keepdims=True)) ** 2, axis=1))
+    level = np.where(np.isfinite(measurement.noise_sd), measurement.noise_sd, rms)
+    return 1.0 / np.where(level > 0.0, level, 1.0)
+
+
+def _noise_ratio(measurement: Measurement, free: NDArray) -> float:
+    """Noise over the free decay's RMS (the map's ν); 5 % where no noise is given."""
+    if not np.any(np.isfinite(measurement.noise_sd)):
+        return 0.05
+    rms = np.sqrt(np.mean(free**2, axis=1))
+    ratio = measurement.noise_sd / np.where(rms > 0, rms, 1.0)
+    return float(np.nanmax(ratio))
+
+
+def identify(
+    measurement: Measurement, scenario: Scenario, *, table: ModalTable | None = None
+) -> Identification:
+    """Identify the bearing damage of ``scenario``'s bridge from ``measurement``."""
+    t, y = measurement.free_decay()
+    weights = channel_weights(measurement, y)
+    tab = table or hypothesis_table(scenario, measurement.speed_km_per_h)
+    modes = free_decay_modes(
+        t,
+        y,
+        f_min_Hz=F_MIN_HZ,
+        f_max_Hz=F_MAX_HZ,
+        max_modes=len(tab.families) + 2,
+        channel_scale=1.0 / weights,
+    )
+    shapes = channel_shapes(tab, measurement.channels)
+    post = posterior(tab, modes, shapes, weights=weights)
+    nu = _noise_ratio(measurement, y)
+    result = Identification(
+        measurement, scenario, tuple(modes), tab, shapes, post, verdict(post), None, nu
+    )
+    # the map of what this measurement showed: the families its modes were matched to
+    matched = result.matched_families()
+    shown = tuple(f for f in matched if f is not None)
+    strong = tuple(
+        f for f, m in zip(matched, modes, strict=True) if f and m.energy_share >= SHAPE_SHARE
+    )
+    design = identifiability(
+        tab, shapes, weights=weights, noise_ratio=nu, families=shown, shape_families=strong
+    )
+    return replace(result, design=design)
+
+
+def design_channels(names: list[str]) -> tuple[Channel, ...]:
+    """Channels from ``variable[index]`` strings (``bearing_force[span1.fixed.x]``)."""
+    out = []
+    for name in names:
+        var, _, rest = name.partition("[")
+        index = rest.rstrip("]") or "1"
+        out.append(Channel(var, int(index) if index.isdigit() else index))
+    return tuple(out)

@@ -1,0 +1,143 @@
+r"""Identifiability map: which damage cases a sensor set can tell apart, at which rate.
+
+For a true hypothesis a = (case, rate) the families a channel set *sees* are those whose
+predicted signal at some channel is at least :data:`VISIBLE` of the largest family signal
+at that channel (unit-norm shapes in the M-orthonormal basis: equal modal energy). Another
+hypothesis h is told apart from a when the separation of the seen families' features
+
+.. math:: d^2(a, h) = \sum_j \Big(\frac{f_{aj} - f_{hj}}{σ_{f,j}}\Big)^2
+        + \Big(\frac{ζ_{aj} - ζ_{hj}}{σ_{ζ,j}}\Big)^2
+        + \Big(\frac{1 - \mathrm{MAC}(φ_{aj}, φ_{hj})}{σ_\mathrm{MAC}}\Big)^2
+
+exceeds :data:`SEPARATION` (3 σ) for *every* rate of h's case: no rate of that case
+explains the data. The variances are the inverse step's floor
+(:class:`railbridge.identify.inverse.Uncertainty`) plus an identification error that grows
+with the noise-to-signal ratio ν and the damping (a heavily damped mode decays into the
+noise sooner): sd_f/f = νζ/2, sd_ζ = νζ — a rule of thumb that bounds what ERA gave on the
+synthetic decays of ``tests/validation/identify/test_identify_oma.py`` (5 % noise: 0.2 %
+and 0.001 for ζ = 0.11).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from railbridge.identify.inverse import Uncertainty
+from railbridge.identify.table import ModalTable
+
+__all__ = ["DESIGN_RATES", "SEPARATION", "VISIBLE", "Identifiability", "identifiability"]
+
+#: A family is seen by a channel at this share of the channel's largest family signal.
+VISIBLE = 0.1
+#: d² above which two hypotheses are told apart (3 σ).
+SEPARATION = 9.0
+#: True rates of the map.
+DESIGN_RATES = (0.2, 0.4, 0.6, 0.8)
+
+
+@dataclass(frozen=True)
+class Identifiability:
+    """The map over true (case, rate): whether the damage is told from the intact bridge,
+    which cases it is confused with, and the families the channels see."""
+
+    cases: tuple[int, ...]
+    rates: tuple[float, ...]
+    detected: NDArray  # (case, rate) bool: d²(a, intact) > SEPARATION
+    confused: tuple[tuple[tuple[int, ...], ...], ...]  # [case][rate] other cases not told apart
+    seen: tuple[str, ...]  # families seen at the intact bridge
+    noise_ratio: float
+
+    def identifiable(self, case: int, rate: float) -> bool:
+        ci, ri = self.cases.index(case), self.rates.index(rate)
+        return bool(self.detected[ci, ri]) and not self.confused[ci][ri]
+
+
+def _seen(shapes: NDArray) -> NDArray:
+    """Families (rows of ``shapes`` (family, channel)) seen by some channel."""
+    mag = np.abs(shapes)
+    top = np.max(mag, axis=0, keepdims=True)
+    return np.any(mag >= VISIBLE * np.where(top > 0.0, top, 1.0), axis=1)
+
+
+def _sigmas(f: NDArray, zeta: NDArray, unc: Uncertainty, nu: float) -> tuple[NDArray, NDArray]:
+    sf = f * np.hypot(unc.frequency_rel, 0.5 * nu * zeta)
+    sz = np.hypot(unc.damping_rel * zeta + unc.damping_abs, nu * zeta)
+    return sf, sz
+
+
+def _d2(
+    table: ModalTable, shapes: NDArray, a: tuple[int, int], seen: NDArray, shaped: NDArray, unc, nu
+) -> NDArray:
+    """d²(a, h) for every hypothesis h (case, rate) of the table; the shape term over the
+    families ``shaped``."""
+    ci, ri = a
+    f, z = table.frequency_Hz, table.damping_ratio
+    fa, za = f[ci, ri, seen], z[ci, ri, seen]
+    sf, sz = _sigmas(fa, za, unc, nu)
+    d2 = np.sum(((f[..., seen] - fa) / sf) ** 2 + ((z[..., seen] - za) / sz) ** 2, axis=-1)
+    shaped = seen & shaped
+    if shapes.shape[-1] > 1 and np.any(shaped):
+        pa = shapes[ci, ri][shaped]  # (fam, ch)
+        ph = shapes[..., shaped, :]
+        num = np.abs(np.einsum("fk,crfk->crf", pa.conj(), ph)) ** 2
+        den = np.sum(np.abs(pa) ** 2, -1) * np.sum(np.abs(ph) ** 2, -1)
+        d2 += np.sum(((1.0 - num / np.where(den > 0, den, 1.0)) / unc.mac_sd) ** 2, axis=-1)
+    return d2
+
+
+def identifiability(
+    table: ModalTable,
+    shapes: NDArray,
+    *,
+    weights: NDArray | None = None,
+    noise_ratio: float = 0.05,
+    rates: tuple[float, ...] = DESIGN_RATES,
+    uncertainty: Uncertainty | None = None,
+    families: tuple[str, ...] | None = None,
+    shape_families: tuple[str, ...] | None = None,
+) -> Identifiability:
+    """The map for the channels whose predicted signals are ``shapes`` (case, rate, family,
+    channel) (:func:`railbridge.identify.table.channel_shapes`), weighed by ``weights``
+    (1/noise of each channel), at the noise-to-signal ratio ``noise_ratio``.
+
+    ``families``: the families a measurement has shown (those its modes were matched to);
+    default: the families the channels see by :data:`VISIBLE`. ``shape_families``: those
+    whose shapes count (the inverse step's rule, :data:`railbridge.identify.inverse.
+    SHAPE_SHARE`); default: all seen."""
+    unc = uncertainty or Uncertainty()
+    w = np.ones(shapes.shape[-1]) if weights is None else np.asarray(weights, float)
+    s = shapes * w
+    given = None if families is None else np.isin(table.families, families)
+    shaped = (
+        np.ones(len(table.families), bool)
+        if shape_families is None
+        else np.isin(table.families, shape_families)
+    )
+    detected = np.zeros((len(table.cases), len(rates)), bool)
+    confused = []
+    for ci, _case in enumerate(table.cases):
+        row = []
+        for k, rate in enumerate(rates):
+            ri = int(np.argmin(np.abs(table.rates - rate)))
+            seen = _seen(s[ci, ri]) if given is None else given
+            d2 = _d2(table, s, (ci, ri), seen, shaped, unc, noise_ratio)
+            detected[ci, k] = d2[ci, 0] > SEPARATION
+            others = [
+                table.cases[cj]
+                for cj in range(len(table.cases))
+                if cj != ci and np.min(d2[cj, 1:]) <= SEPARATION
+            ]
+            row.append(tuple(others))
+        confused.append(tuple(row))
+    seen0 = _seen(s[0, 0]) if given is None else given
+    return Identifiability(
+        cases=table.cases,
+        rates=tuple(rates),
+        detected=detected,
+        confused=tuple(confused),
+        seen=tuple(n for n, v in zip(table.families, seen0, strict=True) if v),
+        noise_ratio=float(noise_ratio),
+    )

@@ -1,0 +1,55 @@
+"""The identification's figure: the posterior over damage case and rate, and the measured
+modes against the most probable hypothesis's families (compute separate from plotting:
+this module only draws an :class:`railbridge.identify.api.Identification`)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+__all__ = ["posterior_figure"]
+
+
+def posterior_figure(ident, path: Path) -> Path:
+    """Two panels: p(case, rate | data) as an image (the intact mass in the title) and the
+    measured (f, ζ) of every mode over the families of the verdict's hypothesis."""
+    from matplotlib.figure import Figure
+
+    from railbridge.outputs import atomic_path
+
+    post, tab, v = ident.posterior, ident.table, ident.verdict
+    fig = Figure(figsize=(11, 4.2), layout="constrained")
+    ax0, ax1 = fig.subplots(1, 2)
+    p = post.probability[:, 1:]
+    im = ax0.imshow(
+        p,
+        aspect="auto",
+        origin="lower",
+        cmap="viridis",
+        extent=(post.rates[1] * 100, post.rates[-1] * 100, 0.5, len(post.cases) + 0.5),
+    )
+    ax0.set_yticks(range(1, len(post.cases) + 1), [f"#{c}" for c in post.cases])
+    ax0.set_xlabel("damage rate (%)")
+    ax0.set_ylabel("damage case")
+    ax0.set_title(f"posterior (P intact = {post.intact:.3f})")
+    fig.colorbar(im, ax=ax0, label="probability")
+    if v.intact:
+        ci, ri = 0, 0
+    else:
+        ci, ri = np.unravel_index(int(np.argmax(post.probability)), post.probability.shape)
+    f, z = tab.frequency_Hz[ci, ri], 100 * tab.damping_ratio[ci, ri]
+    label = "intact" if v.intact else f"#{post.cases[ci]} at {post.rates[ri]:.0%}"
+    ax1.scatter(f, z, marker="s", s=60, facecolors="none", edgecolors="C0", label=f"model, {label}")
+    for fi, zi, name in zip(f, z, tab.families, strict=True):
+        ax1.annotate(name, (fi, zi), textcoords="offset points", xytext=(4, 4), fontsize=7)
+    fm = [m.frequency_Hz for m in ident.modes]
+    zm = [100 * m.damping_ratio for m in ident.modes]
+    ax1.scatter(fm, zm, marker="x", color="C3", label="measured (ERA)")
+    ax1.set_xlabel("frequency (Hz)")
+    ax1.set_ylabel("damping ratio (%)")
+    ax1.set_title("modes of the free decay")
+    ax1.legend(fontsize=8)
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=110)
+    return path

@@ -1,0 +1,154 @@
+"""A measured train passage: the file ``railbridge identify`` reads.
+
+A measurement is a NetCDF file with a ``time`` coordinate (s) and any subset of the result
+variables of :data:`railbridge.identify.table.CHANNEL_VARIABLES`, with the names, units and
+dims ``railbridge run`` writes (``span`` or ``bearing`` and ``time``). Optional:
+
+* dataset attr ``train_exit_time_s``: when the last axle left the bridge (the free decay
+  starts then); a ``railbridge run`` result gives it from its stored scenario instead
+  (end of record − ``run.run_out_time_s``);
+* dataset attr ``train_speed_km_per_h`` (the loop law's bearing damping depends on it;
+  default: the identification scenario's speed);
+* variable attr ``noise_sd``: the sensor's noise standard deviation, in the variable's units
+  (default: none given; the channels are then weighed by their RMS).
+
+Variables of other names are ignored and listed; the channels of a variable are the values
+along its non-time dim (span 1 …, bearing labels).
+"""
+
+from __future__ import annotations
+
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+from numpy.typing import NDArray
+
+from railbridge.errors import InputError
+from railbridge.identify.table import CHANNEL_VARIABLES, Channel
+
+__all__ = ["MIN_FREE_DECAY_S", "Measurement", "read_measurement"]
+
+#: Shortest free decay an identification accepts: five periods of the lowest family
+#: (3.9 Hz) and the ≈ 1 s the first vertical mode needs to decay by e (ζ 2.9 %, 5.2 Hz).
+MIN_FREE_DECAY_S = 1.0
+#: The free decay starts this long after the last axle leaves: the rail's last deflection
+#: under the leaving axle passes.
+SETTLE_S = 0.05
+
+
+@dataclass(frozen=True)
+class Measurement:
+    """The channels of a measurement file and what it says of the passage."""
+
+    path: Path
+    time_s: NDArray
+    channels: tuple[Channel, ...]
+    data: NDArray  # (n_channels, n_time)
+    noise_sd: NDArray  # (n_channels,), NaN where not given
+    exit_time_s: float
+    speed_km_per_h: float | None
+    ignored: tuple[str, ...]
+
+    def free_decay(self) -> tuple[NDArray, NDArray]:
+        """Time and channels from :data:`SETTLE_S` after the train's exit."""
+        keep = self.time_s >= self.exit_time_s + SETTLE_S
+        return self.time_s[keep], self.data[:, keep]
+
+
+def _exit_from_scenario(path: Path, ds: xr.Dataset) -> tuple[float | None, float | None]:
+    text = ds.attrs.get("scenario")
+    if not isinstance(text, str):
+        return None, None
+    try:
+        data = tomllib.loads(text)
+        run_out = float(data["run"]["run_out_time_s"])
+        speed = float(data["train"]["speed_km_per_h"])
+    except (tomllib.TOMLDecodeError, KeyError, TypeError, ValueError) as exc:
+        raise InputError(f"{path}: its stored scenario cannot be read ({exc})") from None
+    return float(ds["time"].values[-1]) - run_out, speed
+
+
+def _channels_of(path: Path, ds: xr.Dataset) -> tuple[list[Channel], list[NDArray], list[float]]:
+    channels, rows, noise = [], [], []
+    for name in CHANNEL_VARIABLES:
+        if name not in ds:
+            continue
+        var = ds[name]
+        if var.dims[-1] != "time" or var.ndim != 2:
+            raise InputError(
+                f"{path}: {name} has dims {var.dims}; allowed: (span, time) or (bearing, time)"
+            )
+        sd = float(var.attrs.get("noise_sd", np.nan))
+        if not (np.isnan(sd) or sd >= 0.0):
+            raise InputError(f"{path}: {name}.noise_sd = {sd!r}; allowed: a number ≥ 0")
+        dim = var.dims[0]
+        for value in var[dim].values:
+            index = int(value) if dim == "span" else str(value)
+            row = np.asarray(var.sel({dim: value}).values, float)
+            if not np.all(np.isfinite(row)):
+                raise InputError(f"{path}: {name}[{index}] holds NaN or inf; allowed: finite")
+            channels.append(Channel(name, index))
+            rows.append(row)
+            noise.append(sd)
+    return channels, rows, noise
+
+
+def read_measurement(path: str | Path) -> Measurement:
+    """Read and check a measurement file (module docstring).
+
+    Raises
+    ------
+    InputError
+        Missing or unreadable file, no known channel, no time, or a free decay shorter
+        than :data:`MIN_FREE_DECAY_S` — one line naming the file and what is allowed.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise InputError(f"{path}: measurement file not found")
+    try:
+        with xr.open_dataset(path, engine="h5netcdf") as opened:
+            ds = opened.load()
+    except (OSError, ValueError) as exc:
+        raise InputError(f"{path}: not a NetCDF measurement file ({exc})") from None
+    if "time" not in ds.coords or ds["time"].size < 16:
+        raise InputError(f"{path}: no 'time' coordinate of ≥ 16 samples")
+    t = np.asarray(ds["time"].values, float)
+    if np.any(np.diff(t) <= 0.0) or np.ptp(np.diff(t)) > 1e-6 * np.median(np.diff(t)) + 1e-12:
+        raise InputError(f"{path}: time is not uniformly increasing; allowed: a uniform sampling")
+    channels, rows, noise = _channels_of(path, ds)
+    if not channels:
+        raise InputError(
+            f"{path}: no channel railbridge identify reads; allowed variables: "
+            + ", ".join(CHANNEL_VARIABLES)
+        )
+    exit_s, speed = _exit_from_scenario(path, ds)
+    if "train_exit_time_s" in ds.attrs:
+        exit_s = float(ds.attrs["train_exit_time_s"])
+    if "train_speed_km_per_h" in ds.attrs:
+        speed = float(ds.attrs["train_speed_km_per_h"])
+    if exit_s is None:
+        raise InputError(
+            f"{path}: when the train left the bridge is not given; allowed: the attribute "
+            "train_exit_time_s (s) or a railbridge result's stored scenario"
+        )
+    free = t[-1] - exit_s - SETTLE_S
+    if free < MIN_FREE_DECAY_S:
+        raise InputError(
+            f"{path}: the record ends {max(free, 0.0):.2f} s after the train left "
+            f"(train_exit_time_s = {exit_s:g}); allowed: ≥ {MIN_FREE_DECAY_S:g} s of free "
+            "vibration (for a simulated one, run.run_out_time_s ≥ 2)"
+        )
+    ignored = tuple(str(v) for v in ds.data_vars if v not in CHANNEL_VARIABLES)
+    return Measurement(
+        path=path,
+        time_s=t,
+        channels=tuple(channels),
+        data=np.vstack(rows),
+        noise_sd=np.asarray(noise, float),
+        exit_time_s=float(exit_s),
+        speed_km_per_h=speed,
+        ignored=ignored,
+    )

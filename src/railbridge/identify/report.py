@@ -1,0 +1,136 @@
+"""The identification's text: the verdict, the measured against the fitted modes, the
+identifiability map (printed, and written as Markdown and JSON by ``-o DIR``)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+
+from railbridge.bearing.types import DAMAGE_CASES
+from railbridge.identify.design import Identifiability
+from railbridge.identify.inverse import INTACT_BELOW
+
+__all__ = ["design_lines", "identification_json", "identification_lines", "write_report"]
+
+
+def _case_name(case: int) -> str:
+    bearing, direction = DAMAGE_CASES[case]
+    return f"#{case} ({bearing.value.replace('_', '-')} bearing, {direction.name.lower()})"
+
+
+def design_lines(design: Identifiability) -> list[str]:
+    """The map as a Markdown table: per true case and rate, detected or not and the cases it
+    cannot be told apart from."""
+    head = "| case | " + " | ".join(f"{r:.0%}" for r in design.rates) + " |"
+    lines = [head, "|---|" + "---|" * len(design.rates)]
+    for ci, case in enumerate(design.cases):
+        cells = []
+        for k in range(len(design.rates)):
+            if not design.detected[ci, k]:
+                cells.append("not detected")
+            elif design.confused[ci][k]:
+                cells.append("≈ " + ", ".join(f"#{c}" for c in design.confused[ci][k]))
+            else:
+                cells.append("**identified**")
+        lines.append(f"| #{case} | " + " | ".join(cells) + " |")
+    lines.append("")
+    lines.append(
+        f"Families the channels see: {', '.join(design.seen) or 'none'}; noise-to-signal "
+        f"ratio {design.noise_ratio:.3g}. '≈ #k': not identifiable from these channels "
+        "against case #k at any of its rates."
+    )
+    return lines
+
+
+def identification_lines(ident) -> list[str]:
+    """The verdict and the modes, as Markdown."""
+    v, m = ident.verdict, ident.measurement
+    lines = [f"# Bearing identification: {m.path.name}", ""]
+    chans = ", ".join(ch.label for ch in m.channels)
+    lines.append(f"Channels: {chans}.")
+    speed = m.speed_km_per_h or ident.scenario.train.speed_km_per_h
+    lines.append(
+        f"Free decay from {m.exit_time_s + 0.05:.3f} s to {m.time_s[-1]:.3f} s; train speed "
+        f"{speed:g} km/h."
+    )
+    lines.append("")
+    if v.intact:
+        lines.append(
+            f"**Verdict: intact** — P(no damage of {INTACT_BELOW:.0%} or more) = {v.p_intact:.3f}."
+        )
+    else:
+        lo, hi = v.rate_interval
+        names = " or ".join(_case_name(c) for c in v.cases)
+        lines.append(
+            f"**Verdict: damaged** — {names}; rate {v.rate_map:.0%}, "
+            f"90 % interval [{lo:.0%}, {hi:.0%}]."
+        )
+        if len(v.cases) > 1:
+            lines.append(
+                "These cases are **not identifiable from these channels**: together they hold "
+                "90 % of the damaged posterior."
+            )
+        probs = ", ".join(f"#{c} {p:.3f}" for c, p in v.case_probability.items())
+        lines.append(f"P(case | damaged): {probs}. P(intact) = {v.p_intact:.3g}.")
+    lines += ["", "| measured f (Hz) | ζ (%) | energy share | family |", "|---|---|---|---|"]
+    for mode, fam in zip(ident.modes, ident.matched_families(), strict=True):
+        lines.append(
+            f"| {mode.frequency_Hz:.3f} ± {mode.frequency_sd_Hz:.3f} | "
+            f"{100 * mode.damping_ratio:.2f} ± {100 * mode.damping_sd:.2f} | "
+            f"{mode.energy_share:.3f} | {fam or 'spurious'} |"
+        )
+    if not ident.modes:
+        lines.append("| (no stable mode in the free decay) | | | |")
+    lines += ["", "## Identifiability of these channels", ""]
+    lines += design_lines(ident.design)
+    return lines
+
+
+def identification_json(ident) -> dict:
+    v = ident.verdict
+    return {
+        "measurement": str(ident.measurement.path),
+        "channels": [ch.label for ch in ident.measurement.channels],
+        "intact": v.intact,
+        "p_intact": v.p_intact,
+        "cases": list(v.cases),
+        "case_probability": {str(k): p for k, p in v.case_probability.items()},
+        "rate_map": v.rate_map,
+        "rate_interval": list(v.rate_interval),
+        "modes": [
+            {
+                "frequency_Hz": m.frequency_Hz,
+                "damping_ratio": m.damping_ratio,
+                "frequency_sd_Hz": m.frequency_sd_Hz,
+                "damping_sd": m.damping_sd,
+                "energy_share": m.energy_share,
+                "family": fam,
+            }
+            for m, fam in zip(ident.modes, ident.matched_families(), strict=True)
+        ],
+        "posterior": {
+            "cases": list(ident.posterior.cases),
+            "rates": np.asarray(ident.posterior.rates).tolist(),
+            "probability": np.asarray(ident.posterior.probability).tolist(),
+            "intact": ident.posterior.intact,
+        },
+    }
+
+
+def write_report(ident, out_dir: Path) -> list[Path]:
+    """identification.md, identification.json and posterior.png in ``out_dir``."""
+    from railbridge.identify.figures import posterior_figure
+    from railbridge.outputs import atomic_path
+
+    out_dir.mkdir(parents=True, exist_ok=True)
+    md, js, png = (
+        out_dir / n for n in ("identification.md", "identification.json", "posterior.png")
+    )
+    with atomic_path(md) as tmp:
+        Path(tmp).write_text("\n".join([*identification_lines(ident), ""]), encoding="utf-8")
+    with atomic_path(js) as tmp:
+        Path(tmp).write_text(json.dumps(identification_json(ident), indent=1), encoding="utf-8")
+    posterior_figure(ident, png)
+    return [md, js, png]

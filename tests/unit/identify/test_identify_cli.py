@@ -1,0 +1,95 @@
+"""``railbridge identify``: the measurement file's checks (one line, exit 2, nothing
+written) and a run on a committed measurement (a coupled run of case #3 at 80 %, track seed
+and sensor noise unknown to the identification: docs/identify/make_measurements.py)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+import xarray as xr
+from click.testing import CliRunner
+
+from railbridge.cli import main
+from railbridge.errors import InputError
+from railbridge.identify.measurement import read_measurement
+
+DATA = Path(__file__).resolve().parents[2] / "data" / "identify"
+CASE3 = DATA / "case3_rate80.nc"
+
+
+def _write(path: Path, *, exit_s: float | None = 0.5, duration_s: float = 3.0, var=None):
+    t = np.arange(0.0, duration_s, 1e-3)
+    name = var or "bridge_midspan_vertical_acceleration"
+    dim = "bearing" if name == "bearing_force" else "span"
+    coord = ["span1.fixed.z"] if dim == "bearing" else [1]
+    y = np.exp(-t) * np.sin(2 * np.pi * 5.2 * t)
+    ds = xr.Dataset({name: ((dim, "time"), y[None, :])}, coords={"time": t, dim: coord})
+    if exit_s is not None:
+        ds.attrs["train_exit_time_s"] = exit_s
+    ds.to_netcdf(path, engine="h5netcdf")
+    return path
+
+
+def test_a_measurement_reads_its_channels_and_passage():
+    m = read_measurement(CASE3)
+    assert [c.label for c in m.channels] == [
+        "bridge_midspan_vertical_acceleration[1]",
+        "bridge_midspan_lateral_acceleration[1]",
+        "bearing_force[span1.fixed.x]",
+    ]
+    assert m.speed_km_per_h == 350.0 and np.all(m.noise_sd > 0)
+    t, y = m.free_decay()
+    assert t[0] >= m.exit_time_s and y.shape == (3, t.size)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"exit_s": None}, "train_exit_time_s"),
+        ({"exit_s": 2.5}, "after the train left"),
+        ({"var": "wheel_rail_vertical_force"}, "no channel"),
+    ],
+)
+def test_bad_measurements_are_refused_in_one_line(tmp_path, kwargs, message):
+    path = _write(tmp_path / "m.nc", **kwargs)
+    with pytest.raises(InputError, match=message):
+        read_measurement(path)
+    r = CliRunner().invoke(main, ["identify", str(path), "-o", str(tmp_path / "out")])
+    assert r.exit_code == 2 and message in r.output
+    assert len(r.output.strip().splitlines()) == 1
+    assert not (tmp_path / "out").exists()
+
+
+def test_a_missing_file_is_one_line_and_exit_2(tmp_path):
+    r = CliRunner().invoke(main, ["identify", str(tmp_path / "no.nc")])
+    assert r.exit_code == 2 and "measurement file not found" in r.output
+
+
+def test_identify_finds_the_damaged_bearing_group_and_rate(tmp_path):
+    r = CliRunner().invoke(main, ["identify", str(CASE3), "-o", str(tmp_path)])
+    assert r.exit_code == 0, r.output
+    out = json.loads((tmp_path / "identification.json").read_text())
+    assert not out["intact"]
+    # z damage on the loaded side: #3 (fixed) and #5 (x-sliding) are mirror images the
+    # three channels cannot tell apart (docs/identify.md); the truth must be in the set
+    assert 3 in out["cases"] and set(out["cases"]) <= {3, 5}
+    lo, hi = out["rate_interval"]
+    assert lo <= 0.8 <= hi
+    assert (tmp_path / "posterior.png").stat().st_size > 10_000
+    assert "not identifiable from these channels" in r.output
+
+
+def test_design_prints_the_map_of_a_sensor_set():
+    r = CliRunner().invoke(
+        main, ["identify", "--design", "--channels", "bridge_midspan_vertical_acceleration[1]"]
+    )
+    assert r.exit_code == 0, r.output
+    assert "| #8 |" in r.output and "Families the channels see" in r.output
+
+
+def test_design_refuses_an_unknown_bearing():
+    r = CliRunner().invoke(main, ["identify", "--design", "--channels", "bearing_force[nope]"])
+    assert r.exit_code == 2 and "bearing 'nope' unknown" in r.output
