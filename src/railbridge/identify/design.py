@@ -2,7 +2,10 @@ r"""Identifiability map: which damage cases a sensor set can tell apart, at whic
 
 For a true hypothesis a = (case, rate) the families a channel set *sees* are those whose
 predicted signal at some channel is at least :data:`VISIBLE` of the largest family signal
-at that channel (unit-norm shapes in the M-orthonormal basis: equal modal energy). Another
+at that channel (unit-norm shapes in the M-orthonormal basis: equal modal energy) and, as
+a passage leaves them in the free decay, below :data:`SEEN_F_MAX_HZ`; their shapes count
+when they are damped at most :data:`SHAPED_ZETA_MAX` (a measurement's map uses the families
+its modes were matched to instead). Another
 hypothesis h is told apart from a when the separation of the seen families' features
 
 .. math:: d^2(a, h) = \sum_j \Big(\frac{f_{aj} - f_{hj}}{σ_{f,j}}\Big)^2
@@ -32,6 +35,14 @@ __all__ = ["DESIGN_RATES", "SEPARATION", "VISIBLE", "Identifiability", "identifi
 
 #: A family is seen by a channel at this share of the channel's largest family signal.
 VISIBLE = 0.1
+#: What a passage leaves in the free decay, for a map made without a measurement: families
+#: up to this frequency count …
+SEEN_F_MAX_HZ = 12.0
+#: … and their shapes count if they are damped at most this much. In the coupled free decay
+#: of ``tests/data/identify/case3_rate80.nc`` (1 car, 350 km/h) ERA finds the longitudinal,
+#: lateral and vertical modes (5-75 % of the energy) and lateral 2 / torsion 1 (9.3-9.8 Hz,
+#: ζ ≈ 18 %, 0.1-0.3 %), nothing above 10 Hz.
+SHAPED_ZETA_MAX = 0.12
 #: d² above which two hypotheses are told apart (3 σ).
 SEPARATION = 9.0
 #: True rates of the map.
@@ -104,15 +115,18 @@ def identifiability(
     (1/noise of each channel), at the noise-to-signal ratio ``noise_ratio``.
 
     ``families``: the families a measurement has shown (those its modes were matched to);
-    default: the families the channels see by :data:`VISIBLE`. ``shape_families``: those
-    whose shapes count (the inverse step's rule, :data:`railbridge.identify.inverse.
-    SHAPE_SHARE`); default: all seen."""
+    default: the families the channels see by :data:`VISIBLE` up to :data:`SEEN_F_MAX_HZ`.
+    ``shape_families``: those whose shapes count (the inverse step's rule,
+    :data:`railbridge.identify.inverse.SHAPE_SHARE`); default: the seen ones damped at most
+    :data:`SHAPED_ZETA_MAX`."""
     unc = uncertainty or Uncertainty()
     w = np.ones(shapes.shape[-1]) if weights is None else np.asarray(weights, float)
     s = shapes * w
     given = None if families is None else np.isin(table.families, families)
+    intact_f, intact_z = table.frequency_Hz[0, 0], table.damping_ratio[0, 0]
+    low = intact_f <= SEEN_F_MAX_HZ
     shaped = (
-        np.ones(len(table.families), bool)
+        low & (intact_z <= SHAPED_ZETA_MAX)
         if shape_families is None
         else np.isin(table.families, shape_families)
     )
@@ -122,7 +136,7 @@ def identifiability(
         row = []
         for k, rate in enumerate(rates):
             ri = int(np.argmin(np.abs(table.rates - rate)))
-            seen = _seen(s[ci, ri]) if given is None else given
+            seen = _seen(s[ci, ri]) & low if given is None else given
             d2 = _d2(table, s, (ci, ri), seen, shaped, unc, noise_ratio)
             detected[ci, k] = d2[ci, 0] > SEPARATION
             others = [
@@ -132,7 +146,7 @@ def identifiability(
             ]
             row.append(tuple(others))
         confused.append(tuple(row))
-    seen0 = _seen(s[0, 0]) if given is None else given
+    seen0 = _seen(s[0, 0]) & low if given is None else given
     return Identifiability(
         cases=table.cases,
         rates=tuple(rates),

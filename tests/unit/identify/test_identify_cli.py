@@ -73,7 +73,7 @@ def test_identify_finds_the_damaged_bearing_group_and_rate(tmp_path):
     assert r.exit_code == 0, r.output
     out = json.loads((tmp_path / "identification.json").read_text())
     assert not out["intact"]
-    # z damage on the loaded side: #3 (fixed) and #5 (x-sliding) are mirror images the
+    # z damage on the loaded side: #3 (entry end) and #5 (exit end) are mirror images the
     # three channels cannot tell apart (docs/identify.md); the truth must be in the set
     assert 3 in out["cases"] and set(out["cases"]) <= {3, 5}
     lo, hi = out["rate_interval"]

@@ -44,8 +44,8 @@ def _measure(basis, case: int, rate: float, seed: int, channels=CHANNELS):
 )
 def test_the_case_group_and_rate_come_back(basis, table, case, rate, group):
     """The groups are what the mid-span channels can tell apart: the two y-restraining
-    bearings (#2/#4) are mirror images, and a z damage at either end (#3/#5 against #7/#8)
-    differs only at strong damage."""
+    bearings (#2/#4) and the two ends of one side (#3/#5 loaded side, #7/#8 far side) are
+    mirror images about mid-span; the side is told apart only at strong damage."""
     found, w = _measure(basis, case, rate, seed=case)
     v = verdict(posterior(table, found, channel_shapes(table, CHANNELS), weights=w))
     assert not v.intact

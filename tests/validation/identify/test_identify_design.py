@@ -1,0 +1,44 @@
+"""The identifiability map (railbridge.identify.design) on the default bridge: the pairs of
+seed Table 3 that are mirror images about mid-span are what mid-span channels cannot
+separate, the fixed bearing's longitudinal force is what makes x damage visible, and more
+noise never separates more."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from railbridge.identify.design import identifiability
+from railbridge.identify.table import Channel, channel_shapes
+
+MID = (
+    Channel("bridge_midspan_vertical_acceleration", 1),
+    Channel("bridge_midspan_lateral_acceleration", 1),
+)
+FX = Channel("bearing_force", "span1.fixed.x")
+
+
+def _map(table, channels, noise=0.05):
+    shapes = channel_shapes(table, channels)
+    weights = 1.0 / np.max(np.abs(shapes[0, 0]), axis=0)
+    return identifiability(table, shapes, weights=weights, noise_ratio=noise)
+
+
+def test_mid_span_channels_cannot_see_x_damage_and_confuse_mirror_pairs(table):
+    m = _map(table, MID)
+    assert not m.detected[0].any() and not m.detected[5].any()  # #1, #6: x damage
+    assert m.identifiable(2, 0.8)  # the sway mode 4.98 → 3.26 Hz
+    assert 5 in m.confused[2][3] and 3 in m.confused[4][3]  # #3 ≈ #5 at 80 %
+
+
+def test_the_fixed_bearings_x_force_makes_x_damage_detectable(table):
+    m = _map(table, (*MID, FX))
+    assert m.detected[0, 1:].all()  # #1 at 40-80 %: the longitudinal mode 3.92 → 3.79 Hz
+    assert 6 in m.confused[0][3]  # … but #1 and #6 (both x) move it alike
+
+
+def test_more_noise_never_separates_more(table):
+    quiet, loud = _map(table, MID, 0.01), _map(table, MID, 0.3)
+    assert np.all(quiet.detected | ~loud.detected)
+    for ci in range(len(table.cases)):
+        for k in range(len(quiet.rates)):
+            assert set(quiet.confused[ci][k]) <= set(loud.confused[ci][k])
