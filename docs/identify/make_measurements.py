@@ -4,8 +4,10 @@ Each measurement is a ``railbridge run`` of the default bridge with one damage c
 a track seed the identification never sees, and a long run-out (free vibration), reduced to
 a few channels with Gaussian sensor noise, *without* the stored scenario (which would give
 the truth away). What the identification may know is written as attributes:
-``train_exit_time_s``, ``train_speed_km_per_h`` and each channel's ``noise_sd``. The truth
-goes to ``truth.json`` beside the files, which only the scoring reads.
+``train_exit_time_s`` and ``train_speed_km_per_h`` (and, for a single file, each channel's
+``noise_sd``; the blind files leave it out and draw the noise level from 1-5 % of each
+channel's free-decay RMS, so the identification knows neither the seed nor the noise). The
+truth goes to ``truth.json`` beside the files, which only the scoring reads.
 
     python docs/identify/make_measurements.py RESULT.nc OUT.nc --noise 0.02 --seed 5
     python docs/identify/make_measurements.py --blind OUT_DIR      # every case at 40/80 %
@@ -29,13 +31,16 @@ CHANNELS = {
     "bridge_midspan_lateral_acceleration": None,
     "bearing_force": ["span1.fixed.x"],
 }
-RUN_OUT_S = 3.0
+RUN_OUT_S = 2.0  # ≥ 1 s of free decay after the settling; ζ₁ 3-4 %: e-fold in 0.8 s
 #: Track seeds of the blind runs: far from the defaults (20221128 …) and from any test's.
 BLIND_SEEDS = {(c, r): 900_000 + 10 * c + int(10 * r) for c in range(1, 9) for r in (0.4, 0.8)}
 
 
-def measurement_from_result(result: Path, out: Path, *, noise: float, seed: int) -> Path:
-    """Reduce a result to CHANNELS, add noise of ``noise`` × each channel's free-decay RMS."""
+def measurement_from_result(
+    result: Path, out: Path, *, noise: float, seed: int, state_noise: bool = True
+) -> Path:
+    """Reduce a result to CHANNELS, add noise of ``noise`` × each channel's free-decay RMS
+    (and say so in ``noise_sd`` if ``state_noise``)."""
     with xr.open_dataset(result, engine="h5netcdf") as opened:
         ds = opened.load()
     sc = tomllib.loads(ds.attrs["scenario"])
@@ -49,7 +54,7 @@ def measurement_from_result(result: Path, out: Path, *, noise: float, seed: int)
         rms = np.sqrt(np.mean((free - free.mean(axis=1, keepdims=True)) ** 2))
         sd = noise * float(rms)
         noisy = var.copy(data=var.values + sd * rng.standard_normal(var.shape))
-        noisy.attrs = {**var.attrs, "noise_sd": sd}
+        noisy.attrs = {**var.attrs, **({"noise_sd": sd} if state_noise else {})}
         out_vars[name] = noisy
     m = xr.Dataset(out_vars)
     m.attrs = {
@@ -61,7 +66,7 @@ def measurement_from_result(result: Path, out: Path, *, noise: float, seed: int)
     return out
 
 
-def _blind(out_dir: Path, noise: float) -> None:
+def _blind(out_dir: Path) -> None:
     out_dir.mkdir(parents=True, exist_ok=True)
     truth = {}
     cells = [(0, 0.0), *sorted(BLIND_SEEDS)]
@@ -80,8 +85,11 @@ def _blind(out_dir: Path, noise: float) -> None:
             subprocess.run(
                 ["railbridge", "run", str(toml), "-o", str(result), "--quiet"], check=True
             )
-        measurement_from_result(result, out_dir / f"{name}.nc", noise=noise, seed=1000 + k)
-        truth[name] = {"case": case, "rate": rate}
+        level = float(np.random.default_rng(2000 + k).uniform(0.01, 0.05))
+        measurement_from_result(
+            result, out_dir / f"{name}.nc", noise=level, seed=1000 + k, state_noise=False
+        )
+        truth[name] = {"case": case, "rate": rate, "seed": seed, "noise": level}
     (out_dir / "truth.json").write_text(json.dumps(truth, indent=1), encoding="utf-8")
 
 
@@ -94,7 +102,7 @@ def main() -> None:
     ap.add_argument("--blind", type=Path, help="make every blind measurement in this folder")
     a = ap.parse_args()
     if a.blind:
-        _blind(a.blind, a.noise)
+        _blind(a.blind)
     else:
         measurement_from_result(a.result, a.out, noise=a.noise, seed=a.seed)
 

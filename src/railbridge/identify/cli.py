@@ -32,7 +32,7 @@ def _design(scenario, channels: str, noise_ratio: float, speed: float | None) ->
     table = hypothesis_table(scenario, speed)
     labels = table.basis.structure.bearing_labels
     for ch in chans:
-        if ch.variable == "bearing_force" and ch.index not in labels:
+        if ch.variable in ("bearing_force", "bearing_deformation") and ch.index not in labels:
             raise InputError(
                 f"--channels: bearing {ch.index!r} unknown; allowed: " + ", ".join(labels)
             )

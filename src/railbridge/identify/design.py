@@ -29,9 +29,16 @@ import numpy as np
 from numpy.typing import NDArray
 
 from railbridge.identify.inverse import Uncertainty
-from railbridge.identify.table import ModalTable
+from railbridge.identify.table import Channel, ModalTable, channel_shapes
 
-__all__ = ["DESIGN_RATES", "SEPARATION", "VISIBLE", "Identifiability", "identifiability"]
+__all__ = [
+    "DESIGN_RATES",
+    "SEPARATION",
+    "VISIBLE",
+    "Identifiability",
+    "identifiability",
+    "separating_channels",
+]
 
 #: A family is seen by a channel at this share of the channel's largest family signal.
 VISIBLE = 0.1
@@ -155,3 +162,40 @@ def identifiability(
         seen=tuple(n for n, v in zip(table.families, seen0, strict=True) if v),
         noise_ratio=float(noise_ratio),
     )
+
+
+def separating_channels(
+    table: ModalTable,
+    channels: tuple[Channel, ...],
+    cases: tuple[int, ...],
+    rate: float,
+    *,
+    noise_ratio: float = 0.05,
+) -> list[Channel]:
+    """Channels not in ``channels`` whose addition tells every pair of ``cases`` apart at
+    ``rate`` (equal signal-to-noise on every channel; the map's default families): what a
+    missing channel costs when a verdict is a set of cases."""
+    structure = table.basis.structure
+    spans = range(1, structure.midspan_vertical_dof.size + 1)
+    candidates = [
+        Channel(v, s)
+        for v in ("bridge_midspan_vertical_acceleration", "bridge_midspan_lateral_acceleration")
+        for s in spans
+    ] + [
+        Channel(v, label)
+        for v in ("bearing_force", "bearing_deformation")
+        for label in structure.bearing_labels
+    ]
+    have = {ch.label for ch in channels}
+    k = int(np.argmin(np.abs(np.asarray(DESIGN_RATES) - rate)))
+    out = []
+    for cand in candidates:
+        if cand.label in have:
+            continue
+        trial = (*channels, cand)
+        shapes = channel_shapes(table, trial)
+        weights = 1.0 / np.max(np.abs(shapes[0, 0]), axis=0)
+        m = identifiability(table, shapes, weights=weights, noise_ratio=noise_ratio)
+        if all(not set(m.confused[table.cases.index(c)][k]) & set(cases) for c in cases):
+            out.append(cand)
+    return out

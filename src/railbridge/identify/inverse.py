@@ -69,15 +69,17 @@ class Uncertainty:
 
     ``frequency_rel`` 0.2 %: what separates the model's frequency from a measured one at
     unchanged bearings (the train's mass on the approach track, the time step); damping is
-    known far worse (5 % of ζ plus 0.001). ``mac_sd``: 1 − MAC of a well-identified mode
-    stays within a few hundredths. ``spurious_cost``: a measured mode no family explains
+    known far worse (5 % of ζ plus 0.001). ``mac_sd`` 0.03: the strong modes of a coupled
+    free decay match the model to 1 − MAC ≤ 1e-4 without noise and ≈ 1e-3 at 2 % noise
+    (docs/identify.md); the floor leaves an order of magnitude and more for sensor placement
+    and model error. ``spurious_cost``: a measured mode no family explains
     costs as much as a 3-σ frequency miss.
     """
 
     frequency_rel: float = 0.002
     damping_rel: float = 0.05
     damping_abs: float = 0.001
-    mac_sd: float = 0.1
+    mac_sd: float = 0.03
     spurious_cost: float = 4.5
 
 

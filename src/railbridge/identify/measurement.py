@@ -19,7 +19,7 @@ along its non-time dim (span 1 …, bearing labels).
 from __future__ import annotations
 
 import tomllib
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -51,6 +51,21 @@ class Measurement:
     exit_time_s: float
     speed_km_per_h: float | None
     ignored: tuple[str, ...]
+
+    def select(self, labels: tuple[str, ...]) -> Measurement:
+        """The same measurement with only the channels of these labels (``variable[index]``),
+        to ask what a smaller sensor set would have told."""
+        have = [ch.label for ch in self.channels]
+        missing = [lab for lab in labels if lab not in have]
+        if missing:
+            raise InputError(f"{self.path}: no channel {missing[0]}; allowed: {', '.join(have)}")
+        idx = [have.index(lab) for lab in labels]
+        return replace(
+            self,
+            channels=tuple(self.channels[i] for i in idx),
+            data=self.data[idx],
+            noise_sd=self.noise_sd[idx],
+        )
 
     def free_decay(self) -> tuple[NDArray, NDArray]:
         """Time and channels from :data:`SETTLE_S` after the train's exit."""
@@ -85,6 +100,10 @@ def _channels_of(path: Path, ds: xr.Dataset) -> tuple[list[Channel], list[NDArra
         if not (np.isnan(sd) or sd >= 0.0):
             raise InputError(f"{path}: {name}.noise_sd = {sd!r}; allowed: a number ≥ 0")
         dim = var.dims[0]
+        if dim not in ("span", "bearing"):
+            raise InputError(
+                f"{path}: {name} has dims {var.dims}; allowed: (span, time) or (bearing, time)"
+            )
         for value in var[dim].values:
             index = int(value) if dim == "span" else str(value)
             row = np.asarray(var.sel({dim: value}).values, float)

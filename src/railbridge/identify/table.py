@@ -57,6 +57,9 @@ CHANNEL_VARIABLES: dict[str, str] = {
     "bridge_midspan_vertical_acceleration": "acceleration",
     "bridge_midspan_lateral_acceleration": "acceleration",
     "bearing_force": "force",
+    # girder − pier at each bearing spring (railbridge run does not write it yet; a
+    # measurement may hold it, and the map can ask what it would add)
+    "bearing_deformation": "displacement",
 }
 
 
@@ -176,7 +179,7 @@ def _channel_rows(basis: ModalBasis, channels: tuple[Channel, ...]) -> tuple[NDA
     labels = list(st.bearing_labels)
     rows, spring = [], []
     for ch in channels:
-        if ch.variable == "bearing_force":
+        if ch.variable in ("bearing_force", "bearing_deformation"):
             s = labels.index(str(ch.index))
             rows.append(basis.bearing[s])
             spring.append(s)

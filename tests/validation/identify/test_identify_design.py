@@ -33,7 +33,19 @@ def test_mid_span_channels_cannot_see_x_damage_and_confuse_mirror_pairs(table):
 def test_the_fixed_bearings_x_force_makes_x_damage_detectable(table):
     m = _map(table, (*MID, FX))
     assert m.detected[0, 1:].all()  # #1 at 40-80 %: the longitudinal mode 3.92 → 3.79 Hz
-    assert 6 in m.confused[0][3]  # … but #1 and #6 (both x) move it alike
+    assert 6 in m.confused[0][1]  # … #1 and #6 (both x) move it alike at 40 %
+    assert m.identifiable(1, 0.8)  # and differ in the fixed bearing's own force at 80 %
+
+
+def test_a_deformation_sensor_at_a_loaded_side_bearing_tells_the_ends_apart(table):
+    """#3 and #5 (entry and exit end of the loaded side) are mirror images for mid-span
+    sensors; their vertical bearing forces are statically determinate and do not change
+    either, but the damaged bearing's own deformation does."""
+    from railbridge.identify.design import separating_channels
+
+    found = {ch.label for ch in separating_channels(table, (*MID, FX), (3, 5), 0.8)}
+    assert "bearing_deformation[span1.fixed.z]" in found
+    assert not any(label.startswith("bearing_force") for label in found)
 
 
 def test_more_noise_never_separates_more(table):
