@@ -16,7 +16,7 @@ from functools import lru_cache
 import numpy as np
 from numpy.typing import NDArray
 
-from railbridge.identify.design import Identifiability, identifiability
+from railbridge.identify.design import Identifiability, identifiability, separating_channels
 from railbridge.identify.forward import modal_basis, scenario_with_damage
 from railbridge.identify.inverse import SHAPE_SHARE, Posterior, Verdict, posterior, verdict
 from railbridge.identify.measurement import Measurement
@@ -43,6 +43,7 @@ class Identification:
     verdict: Verdict
     design: Identifiability | None
     noise_ratio: float
+    separating: tuple[Channel, ...] = ()  # channels that would split the verdict's case set
 
     def matched_families(self) -> tuple[str | None, ...]:
         """Family of each measured mode at the most probable hypothesis (None: spurious)."""
@@ -114,7 +115,11 @@ def identify(
     design = identifiability(
         tab, shapes, weights=weights, noise_ratio=nu, families=shown, shape_families=strong
     )
-    return replace(result, design=design)
+    v = result.verdict
+    split = ()
+    if len(v.cases) > 1:
+        split = tuple(separating_channels(tab, measurement.channels, v.cases, v.rate_map))
+    return replace(result, design=design, separating=split)
 
 
 def design_channels(names: list[str]) -> tuple[Channel, ...]:

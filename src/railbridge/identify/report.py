@@ -72,6 +72,11 @@ def identification_lines(ident) -> list[str]:
                 "These cases are **not identifiable from these channels**: together they hold "
                 "90 % of the damaged posterior."
             )
+            if ident.separating:
+                names = ", ".join(ch.label for ch in ident.separating)
+                lines.append(f"One more channel that would tell them apart: {names}.")
+            else:
+                lines.append("No single added channel would tell them apart.")
         probs = ", ".join(f"#{c} {p:.3f}" for c, p in v.case_probability.items())
         lines.append(f"P(case | damaged): {probs}. P(intact) = {v.p_intact:.3g}.")
     lines += ["", "| measured f (Hz) | ζ (%) | energy share | family |", "|---|---|---|---|"]

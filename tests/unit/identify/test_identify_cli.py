@@ -80,6 +80,8 @@ def test_identify_finds_the_damaged_bearing_group_and_rate(tmp_path):
     assert lo <= 0.8 <= hi
     assert (tmp_path / "posterior.png").stat().st_size > 10_000
     assert "not identifiable from these channels" in r.output
+    # what a missing channel costs: the damaged bearing's own deformation splits #3/#5
+    assert "bearing_deformation[span1.fixed.z]" in r.output
 
 
 def test_design_prints_the_map_of_a_sensor_set():
