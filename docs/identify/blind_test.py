@@ -10,8 +10,12 @@ import argparse
 import json
 from pathlib import Path
 
-from railbridge.identify.api import identify
+import numpy as np
+
+from railbridge.identify.api import design_channels, hypothesis_table, identify
+from railbridge.identify.design import identifiability
 from railbridge.identify.measurement import read_measurement
+from railbridge.identify.table import channel_shapes
 from railbridge.params.loading import default_scenario
 
 VERT = "bridge_midspan_vertical_acceleration[1]"
@@ -25,22 +29,52 @@ SENSOR_SETS = {
 }
 
 
+def design_map(labels: tuple[str, ...]):
+    """The sensor set's identifiability map, made without any measurement."""
+    scenario = default_scenario()
+    table = hypothesis_table(scenario, None)
+    shapes = channel_shapes(table, design_channels(list(labels)))
+    weights = 1.0 / np.max(np.abs(shapes[0, 0]), axis=0)
+    return identifiability(table, shapes, weights=weights)
+
+
+def expected(dmap, case: int, rate: float) -> str:
+    """What the map says of a true (case, rate): identified, ≈ others, or not detected."""
+    if case == 0:
+        return "intact"
+    ci, ri = dmap.cases.index(case), dmap.rates.index(rate)
+    if not dmap.detected[ci, ri]:
+        return "not detected"
+    others = dmap.confused[ci][ri]
+    return "≈ " + ", ".join(f"#{c}" for c in others) if others else "identified"
+
+
 def score(folder: Path, labels: tuple[str, ...]) -> list[dict]:
-    """One row per measurement: the truth, the verdict and whether it is a success (the
-    truth in the reported set, or intact as intact; the rate's interval holds the truth)."""
+    """One row per measurement: the truth, the map's expectation, the verdict and whether it
+    is a success. An intact bridge must be reported intact. A damage must be reported with
+    the truth in the case set and the rate's interval holding the truth — one case where the
+    map says identified, a set where it says not identifiable; where the map says *not
+    detected*, a verdict of intact is what it promised (counted apart, not as a success)."""
     truth = json.loads((folder / "truth.json").read_text(encoding="utf-8"))
     scenario = default_scenario()
+    dmap = design_map(labels)
     rows = []
     for name, true in sorted(truth.items()):
         m = read_measurement(folder / f"{name}.nc").select(labels)
         v = identify(m, scenario).verdict
         case, rate = true["case"], true["rate"]
+        exp = expected(dmap, case, rate)
+        lo, hi = v.rate_interval
+        found = (not v.intact) and case in v.cases and lo <= rate <= hi
         if case == 0:
-            ok = v.intact
+            outcome = "yes" if v.intact else "**false alarm**"
+        elif found and (exp != "identified" or len(v.cases) == 1):
+            outcome = "yes"
+        elif exp == "not detected" and v.intact:
+            outcome = "as the map says"
         else:
-            lo, hi = v.rate_interval
-            ok = (not v.intact) and case in v.cases and lo <= rate <= hi
-        rows.append({"name": name, **true, "verdict": v, "success": ok})
+            outcome = "**no**"
+        rows.append({"name": name, **true, "expected": exp, "verdict": v, "outcome": outcome})
     return rows
 
 

@@ -21,6 +21,7 @@ from railbridge.identify.forward import modal_basis, scenario_with_damage
 from railbridge.identify.inverse import SHAPE_SHARE, Posterior, Verdict, posterior, verdict
 from railbridge.identify.measurement import Measurement
 from railbridge.identify.oma import IdentifiedMode, free_decay_modes
+from railbridge.identify.pairs import PairTable, PairVerdict, pair_shapes, pair_table, pair_verdict
 from railbridge.identify.table import F_MAX_HZ, Channel, ModalTable, channel_shapes, modal_table
 from railbridge.params.scenario import Scenario
 
@@ -44,6 +45,7 @@ class Identification:
     design: Identifiability | None
     noise_ratio: float
     separating: tuple[Channel, ...] = ()  # channels that would split the verdict's case set
+    pairs: PairVerdict | None = None  # with pairs=True: one damage against two
 
     def matched_families(self) -> tuple[str | None, ...]:
         """Family of each measured mode at the most probable hypothesis (None: spurious)."""
@@ -86,9 +88,14 @@ def _noise_ratio(measurement: Measurement, free: NDArray) -> float:
 
 
 def identify(
-    measurement: Measurement, scenario: Scenario, *, table: ModalTable | None = None
+    measurement: Measurement,
+    scenario: Scenario,
+    *,
+    table: ModalTable | None = None,
+    pairs: bool = False,
 ) -> Identification:
-    """Identify the bearing damage of ``scenario``'s bridge from ``measurement``."""
+    """Identify the bearing damage of ``scenario``'s bridge from ``measurement``; with
+    ``pairs``, weigh two damaged bearings against one (:mod:`.pairs`, ≈ 1 min more)."""
     t, y = measurement.free_decay()
     weights = channel_weights(measurement, y)
     tab = table or hypothesis_table(scenario, measurement.speed_km_per_h)
@@ -119,7 +126,16 @@ def identify(
     split = ()
     if len(v.cases) > 1:
         split = tuple(separating_channels(tab, measurement.channels, v.cases, v.rate_map))
-    return replace(result, design=design, separating=split)
+    two = None
+    if pairs and not v.intact:
+        pt = _pairs_of(tab)
+        two = pair_verdict(post, pt, modes, pair_shapes(pt, measurement.channels), weights=weights)
+    return replace(result, design=design, separating=split, pairs=two)
+
+
+@lru_cache(maxsize=2)
+def _pairs_of(table: ModalTable) -> PairTable:
+    return pair_table(table)
 
 
 def design_channels(names: list[str]) -> tuple[Channel, ...]:

@@ -59,6 +59,11 @@ def _design(scenario, channels: str, noise_ratio: float, speed: float | None) ->
     help="Write identification.md, identification.json and posterior.png here.",
 )
 @click.option(
+    "--pairs",
+    is_flag=True,
+    help="Also weigh two damaged bearings against one (every pair of cases; ~1 min more).",
+)
+@click.option(
     "--design", is_flag=True, help="Print the identifiability map of --channels and exit."
 )
 @click.option(
@@ -79,6 +84,7 @@ def identify(
     measurement: Path | None,
     scenario_path: Path | None,
     out_dir: Path | None,
+    pairs: bool,
     design: bool,
     channels: str,
     noise_ratio: float,
@@ -106,7 +112,7 @@ def identify(
 
         check_output_path(out_dir / "identification.md")
     meas = read_measurement(measurement)
-    result = run_identify(meas, sc)
+    result = run_identify(meas, sc, pairs=pairs)
     for line in identification_lines(result):
         click.echo(line)
     if meas.ignored:

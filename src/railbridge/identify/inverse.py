@@ -47,6 +47,7 @@ __all__ = [
     "Posterior",
     "Uncertainty",
     "Verdict",
+    "hypothesis_costs",
     "posterior",
     "verdict",
 ]
@@ -123,19 +124,19 @@ def _pair_cost(
     shapes: NDArray | None,
     weights: NDArray | None,
     unc: Uncertainty,
+    model_sd: tuple[NDArray, NDArray] | None = None,
 ) -> NDArray:
-    """Cost (n_meas, n_fam) of pairing each measured mode with each predicted family."""
-    fm = np.array([m.frequency_Hz for m in measured])
-    zm = np.array([m.damping_ratio for m in measured])
-    sf = np.sqrt(
-        np.array([m.frequency_sd_Hz for m in measured]) ** 2 + (unc.frequency_rel * fm) ** 2
-    )
-    sz = np.sqrt(
-        np.array([m.damping_sd for m in measured]) ** 2
-        + (unc.damping_rel * zm + unc.damping_abs) ** 2
-    )
-    cost = 0.5 * ((fm[:, None] - f[None, :]) / sf[:, None]) ** 2
-    cost += 0.5 * ((zm[:, None] - zeta[None, :]) / sz[:, None]) ** 2
+    """Cost (n_meas, n_fam) of pairing each measured mode with each predicted family;
+    ``model_sd`` (sd_f, sd_ζ) per family adds the prediction's own error (a coarse grid)."""
+    fm = np.array([m.frequency_Hz for m in measured])[:, None]
+    zm = np.array([m.damping_ratio for m in measured])[:, None]
+    var_f = np.array([m.frequency_sd_Hz for m in measured])[:, None] ** 2
+    var_f = var_f + (unc.frequency_rel * fm) ** 2
+    var_z = np.array([m.damping_sd for m in measured])[:, None] ** 2
+    var_z = var_z + (unc.damping_rel * zm + unc.damping_abs) ** 2
+    if model_sd is not None:
+        var_f, var_z = var_f + model_sd[0][None, :] ** 2, var_z + model_sd[1][None, :] ** 2
+    cost = 0.5 * (fm - f[None, :]) ** 2 / var_f + 0.5 * (zm - zeta[None, :]) ** 2 / var_z
     if shapes is not None and shapes.shape[1] > 1:
         a = np.array([m.shape for m in measured]) * weights[None, :]  # (n_meas, n_ch)
         b = shapes * weights[None, :]  # (n_fam, n_ch)
@@ -158,6 +159,32 @@ def _assign(cost: NDArray, spurious: float) -> tuple[float, NDArray]:
     return float(full[rows, cols].sum()), out[np.argsort(rows)]
 
 
+def hypothesis_costs(
+    f: NDArray,
+    zeta: NDArray,
+    channel_shapes: NDArray | None,
+    measured: list[IdentifiedMode],
+    weights: NDArray | None,
+    unc: Uncertainty,
+    model_sd: tuple[NDArray, NDArray] | None = None,
+) -> tuple[NDArray, NDArray]:
+    """Cost and assignment of every hypothesis: ``f``, ``zeta`` (…, family) over any
+    leading dims, ``channel_shapes`` (…, family, channel) or None, ``model_sd`` a pair of
+    (…, family) arrays of the predictions' own standard deviations (or None)."""
+    lead = f.shape[:-1]
+    n_ch = 0 if channel_shapes is None else channel_shapes.shape[-1]
+    w = np.ones(n_ch) if weights is None else np.asarray(weights, float)
+    cost = np.zeros(lead)
+    assignment = np.full((*lead, len(measured)), -1)
+    if measured:
+        for idx in np.ndindex(*lead):
+            sh = None if channel_shapes is None else channel_shapes[idx]
+            sd = None if model_sd is None else (model_sd[0][idx], model_sd[1][idx])
+            pc = _pair_cost(measured, f[idx], zeta[idx], sh, w, unc, sd)
+            cost[idx], assignment[idx] = _assign(pc, unc.spurious_cost)
+    return cost, assignment
+
+
 def posterior(
     table: ModalTable,
     measured: list[IdentifiedMode],
@@ -174,18 +201,10 @@ def posterior(
     of each channel, so that channels of other units weigh alike in the MAC.
     """
     unc = uncertainty or Uncertainty()
-    f, zeta = table.frequency_Hz, table.damping_ratio
-    n_c, n_r, _ = f.shape
-    n_ch = 0 if channel_shapes is None else channel_shapes.shape[-1]
-    w = np.ones(n_ch) if weights is None else np.asarray(weights, float)
-    cost = np.zeros((n_c, n_r))
-    assignment = np.full((n_c, n_r, len(measured)), -1)
-    if measured:
-        for ci in range(n_c):
-            for ri in range(n_r):
-                sh = None if channel_shapes is None else channel_shapes[ci, ri]
-                pc = _pair_cost(measured, f[ci, ri], zeta[ci, ri], sh, w, unc)
-                cost[ci, ri], assignment[ci, ri] = _assign(pc, unc.spurious_cost)
+    cost, assignment = hypothesis_costs(
+        table.frequency_Hz, table.damping_ratio, channel_shapes, measured, weights, unc
+    )
+    n_c, n_r = cost.shape
     log_prior = np.full((n_c, n_r), np.log((1.0 - PRIOR_INTACT) / (n_c * (n_r - 1))))
     log_prior[:, 0] = -np.inf
     log_p = log_prior - cost

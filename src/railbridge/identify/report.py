@@ -79,6 +79,16 @@ def identification_lines(ident) -> list[str]:
                 lines.append("No single added channel would tell them apart.")
         probs = ", ".join(f"#{c} {p:.3f}" for c, p in v.case_probability.items())
         lines.append(f"P(case | damaged): {probs}. P(intact) = {v.p_intact:.3g}.")
+        if ident.pairs is not None:
+            pv = ident.pairs
+            (la, ha), (lb, hb) = pv.rate_interval
+            a, b = pv.pair
+            lines.append(
+                f"Two damaged bearings: P = {pv.p_two:.3f} against one. Most probable pair "
+                f"#{a} at {pv.rate_map[0]:.0%} [{la:.0%}, {ha:.0%}] with #{b} at "
+                f"{pv.rate_map[1]:.0%} [{lb:.0%}, {hb:.0%}] (P {pv.pair_probability:.2f} "
+                "of the two-damage mass)."
+            )
     lines += ["", "| measured f (Hz) | ζ (%) | energy share | family |", "|---|---|---|---|"]
     for mode, fam in zip(ident.modes, ident.matched_families(), strict=True):
         lines.append(
@@ -115,6 +125,14 @@ def identification_json(ident) -> dict:
             }
             for m, fam in zip(ident.modes, ident.matched_families(), strict=True)
         ],
+        "two_damages": None
+        if ident.pairs is None
+        else {
+            "p_two": ident.pairs.p_two,
+            "pair": list(ident.pairs.pair),
+            "rate_map": list(ident.pairs.rate_map),
+            "rate_interval": [list(i) for i in ident.pairs.rate_interval],
+        },
         "posterior": {
             "cases": list(ident.posterior.cases),
             "rates": np.asarray(ident.posterior.rates).tolist(),

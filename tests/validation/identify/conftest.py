@@ -1,5 +1,5 @@
 """One intact modal basis and hypothesis table of the default bridge for the identification
-tests (≈ 15 s to build)."""
+tests (≈ 15 s to build; the pair table ≈ 40 s more)."""
 
 from __future__ import annotations
 
@@ -18,3 +18,11 @@ def basis():
 @pytest.fixture(scope="session")
 def table(basis):
     return modal_table(basis)
+
+
+@pytest.fixture(scope="session")
+def pairs(table):
+    """Every pair of cases on the coarse grid (≈ 40 s)."""
+    from railbridge.identify.pairs import pair_table
+
+    return pair_table(table)

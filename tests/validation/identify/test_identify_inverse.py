@@ -18,10 +18,11 @@ CHANNELS = (
 )
 
 
-def _measure(basis, case: int, rate: float, seed: int, channels=CHANNELS):
-    """Mid-span accelerations of a free decay of random modal amplitudes, 2 % noise."""
+def _measure(basis, case: int, rate: float, seed: int, channels=CHANNELS, also=()):
+    """Mid-span accelerations of a free decay of random modal amplitudes, 2 % noise
+    (``also``: more (case, rate) damages at once)."""
     rng = np.random.default_rng(seed)
-    k, c = spring_coefficients(scenario_with_damage(basis.scenario, ((case, rate),)))
+    k, c = spring_coefficients(scenario_with_damage(basis.scenario, ((case, rate), *also)))
     modes = damped_modes(basis, k, c, f_max_Hz=30.0)
     rows, spring = _channel_rows(basis, channels)
     u = rows @ modes.shapes
@@ -79,3 +80,29 @@ def test_the_intact_hypothesis_is_counted_once(table):
     np.testing.assert_allclose(post.intact, 0.5, rtol=1e-12)  # PRIOR_INTACT
     np.testing.assert_allclose(post.probability[:, 0], 0.0, atol=0.0)
     np.testing.assert_allclose(post.probability.sum() + post.intact, 1.0, rtol=1e-12)
+
+
+FX3 = (*CHANNELS, Channel("bearing_force", "span1.fixed.x"))
+
+
+@pytest.mark.parametrize(("first", "second"), [((2, 0.63), (3, 0.77)), ((2, 0.78), (7, 0.74))])
+def test_two_damaged_bearings_are_found_as_a_pair(basis, table, pairs, first, second):
+    """The paper's MPD pairs, off the pair grid: two damages win over one, the pair is the
+    true one and each rate's interval (grid step 0.1) comes within a step of the truth."""
+    from railbridge.identify.pairs import pair_shapes, pair_verdict
+
+    found, w = _measure(basis, *first, seed=3, channels=FX3, also=(second,))
+    post = posterior(table, found, channel_shapes(table, FX3), weights=w)
+    pv = pair_verdict(post, pairs, found, pair_shapes(pairs, FX3), weights=w)
+    assert pv.p_two > 0.9 and pv.pair == (first[0], second[0])
+    for (lo, hi), (_, rate) in zip(pv.rate_interval, (first, second), strict=True):
+        assert lo - 0.05 <= rate <= hi + 0.05  # half the 0.1 grid step
+
+
+def test_one_damaged_bearing_is_not_taken_for_two(basis, table, pairs):
+    from railbridge.identify.pairs import pair_shapes, pair_verdict
+
+    found, w = _measure(basis, 3, 0.81, seed=3, channels=FX3)
+    post = posterior(table, found, channel_shapes(table, FX3), weights=w)
+    pv = pair_verdict(post, pairs, found, pair_shapes(pairs, FX3), weights=w)
+    assert pv.p_two < 0.5
