@@ -16,7 +16,7 @@ from typing import Any
 import click
 
 from railbridge import __version__
-from railbridge.cli_errors import RailbridgeGroup, guard
+from railbridge.cli_errors import RailbridgeGroup, guard, raise_if_interrupted
 from railbridge.errors import InputError
 
 __all__ = ["main"]
@@ -248,6 +248,7 @@ def run(
         task = bar.add_task("integrating", total=None)
 
         def progress(step: int, total: int) -> None:
+            raise_if_interrupted()
             bar.update(task, completed=step, total=total)
 
         ds = run_scenario(sc, progress=progress, max_memory_bytes=max_memory)

@@ -46,10 +46,23 @@ def guard(func: Callable[..., Any]) -> Callable[..., Any]:
     return wrapper
 
 
+#: Set by a SIGINT or SIGTERM: a KeyboardInterrupt raised inside a library that swallows it
+#: (numba's compiler, on the first run with a cold cache, was seen to) is raised again by
+#: :func:`raise_if_interrupted` at the next progress report.
+_INTERRUPTED = [False]
+
+
 def _terminate(signum: int, frame: Any) -> None:
     # SIGTERM (kill, a batch system's time limit) unwinds like Ctrl-C, so that every
     # temporary output file is removed by its ``finally`` on the way out
+    _INTERRUPTED[0] = True
     raise KeyboardInterrupt
+
+
+def raise_if_interrupted() -> None:
+    """Raise KeyboardInterrupt if a SIGINT or SIGTERM has arrived (see ``_INTERRUPTED``)."""
+    if _INTERRUPTED[0]:
+        raise KeyboardInterrupt
 
 
 class RailbridgeGroup(click.Group):
@@ -58,9 +71,10 @@ class RailbridgeGroup(click.Group):
 
     def main(self, args: Any = None, prog_name: str | None = None, **extra: Any) -> Any:
         extra.pop("standalone_mode", None)
-        previous = signal.getsignal(signal.SIGTERM)
+        previous = {sig: signal.getsignal(sig) for sig in (signal.SIGTERM, signal.SIGINT)}
         try:
-            signal.signal(signal.SIGTERM, _terminate)
+            for sig in previous:
+                signal.signal(sig, _terminate)
         except ValueError:  # not the main thread (a test runner's worker): leave it
             previous = None
         try:
@@ -77,4 +91,5 @@ class RailbridgeGroup(click.Group):
             fail(exc.format_message(), exc.exit_code)
         finally:
             if previous is not None:
-                signal.signal(signal.SIGTERM, previous)
+                for sig, handler in previous.items():
+                    signal.signal(sig, handler)
