@@ -90,13 +90,18 @@ def markdown(folder: Path) -> str:
     out = []
     for set_name, labels in SENSOR_SETS.items():
         rows = score(folder, labels)
-        n_ok = sum(r["success"] for r in rows)
-        out += [f"### {set_name}: {n_ok} of {len(rows)}", ""]
-        out += ["| truth | reported | success |", "|---|---|---|"]
+        n_ok = sum(r["outcome"] == "yes" for r in rows)
+        n_map = sum(r["outcome"] == "as the map says" for r in rows)
+        out += [
+            f"### {set_name}: {n_ok} of {len(rows)} found, {n_map} not detected as the map says",
+            "",
+            "| truth | map | reported | success |",
+            "|---|---|---|---|",
+        ]
         for r in rows:
             truth = "intact" if r["case"] == 0 else f"#{r['case']} at {r['rate']:.0%}"
             out.append(
-                f"| {truth} | {_reported(r['verdict'])} | {'yes' if r['success'] else '**no**'} |"
+                f"| {truth} | {r['expected']} | {_reported(r['verdict'])} | {r['outcome']} |"
             )
         out.append("")
     return "\n".join(out)

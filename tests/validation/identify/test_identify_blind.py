@@ -1,0 +1,45 @@
+"""The blind test of issue 17: 17 coupled runs of the default bridge (intact, and every case
+#1-#8 at 40 % and 80 %), one car at 350 km/h, track seeds and sensor noise (1-5 %) that the
+identification does not know, reduced to three channels by
+docs/identify/make_measurements.py --blind (tests/data/identify/blind). The truth sits in
+truth.json, which only this test reads. docs/identify.md has the confusion table of all
+sensor sets (python docs/identify/blind_test.py tests/data/identify/blind)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from railbridge.identify.api import identify
+from railbridge.identify.measurement import read_measurement
+
+BLIND = Path(__file__).resolve().parents[2] / "data" / "identify" / "blind"
+TRUTH = json.loads((BLIND / "truth.json").read_text(encoding="utf-8"))
+VERT = "bridge_midspan_vertical_acceleration[1]"
+LAT = "bridge_midspan_lateral_acceleration[1]"
+FX = "bearing_force[span1.fixed.x]"
+
+
+@pytest.mark.parametrize("name", sorted(TRUTH))
+def test_three_channels_find_every_case_and_rate_and_no_false_alarm(table, name):
+    """Mid-span vertical and lateral acceleration and the fixed bearing's x force: an intact
+    bridge is reported intact; a damaged one with the true case in the reported set and the
+    true rate in its 90 % interval."""
+    true = TRUTH[name]
+    m = read_measurement(BLIND / f"{name}.nc")
+    assert m.noise_sd.size == 3 and all(s != s for s in m.noise_sd)  # noise not stated
+    v = identify(m.select((VERT, LAT, FX)), table.basis.scenario, table=table).verdict
+    if true["case"] == 0:
+        assert v.intact
+        return
+    assert not v.intact and true["case"] in v.cases
+    lo, hi = v.rate_interval
+    assert lo <= true["rate"] <= hi
+
+
+@pytest.mark.parametrize("labels", [(VERT,), (VERT, LAT)])
+def test_fewer_channels_raise_no_false_alarm(table, labels):
+    m = read_measurement(BLIND / "m00.nc").select(labels)
+    assert identify(m, table.basis.scenario, table=table).verdict.intact
