@@ -10,10 +10,8 @@ import argparse
 import json
 from pathlib import Path
 
-import numpy as np
-
 from railbridge.identify.api import design_channels, hypothesis_table, identify
-from railbridge.identify.design import identifiability
+from railbridge.identify.design import equal_noise_weights, identifiability
 from railbridge.identify.measurement import read_measurement
 from railbridge.identify.table import channel_shapes
 from railbridge.params.loading import default_scenario
@@ -34,8 +32,7 @@ def design_map(labels: tuple[str, ...]):
     scenario = default_scenario()
     table = hypothesis_table(scenario, None)
     shapes = channel_shapes(table, design_channels(list(labels)))
-    weights = 1.0 / np.max(np.abs(shapes[0, 0]), axis=0)
-    return identifiability(table, shapes, weights=weights)
+    return identifiability(table, shapes, weights=equal_noise_weights(shapes))
 
 
 def expected(dmap, case: int, rate: float) -> str:

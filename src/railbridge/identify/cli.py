@@ -15,10 +15,8 @@ _DEFAULT_DESIGN = "bridge_midspan_vertical_acceleration[1],bridge_midspan_latera
 
 
 def _design(scenario, channels: str, noise_ratio: float, speed: float | None) -> list[str]:
-    import numpy as np
-
     from railbridge.identify.api import design_channels, hypothesis_table
-    from railbridge.identify.design import identifiability
+    from railbridge.identify.design import equal_noise_weights, identifiability
     from railbridge.identify.report import design_lines
     from railbridge.identify.table import CHANNEL_VARIABLES, channel_shapes
 
@@ -37,9 +35,9 @@ def _design(scenario, channels: str, noise_ratio: float, speed: float | None) ->
                 f"--channels: bearing {ch.index!r} unknown; allowed: " + ", ".join(labels)
             )
     shapes = channel_shapes(table, chans)
-    # equal noise relative to each channel's largest intact family signal
-    weights = 1.0 / np.max(np.abs(shapes[0, 0]), axis=0)
-    design = identifiability(table, shapes, weights=weights, noise_ratio=noise_ratio)
+    design = identifiability(
+        table, shapes, weights=equal_noise_weights(shapes), noise_ratio=noise_ratio
+    )
     head = [f"Identifiability map: {', '.join(ch.label for ch in chans)}", ""]
     return head + design_lines(design)
 

@@ -36,6 +36,7 @@ __all__ = [
     "SEPARATION",
     "VISIBLE",
     "Identifiability",
+    "equal_noise_weights",
     "identifiability",
     "separating_channels",
 ]
@@ -71,6 +72,12 @@ class Identifiability:
     def identifiable(self, case: int, rate: float) -> bool:
         ci, ri = self.cases.index(case), self.rates.index(rate)
         return bool(self.detected[ci, ri]) and not self.confused[ci][ri]
+
+
+def equal_noise_weights(shapes: NDArray) -> NDArray:
+    """Channel weights for a map made before any measurement: 1 / each channel's largest
+    intact family signal, i.e. the same signal-to-noise ratio on every channel."""
+    return 1.0 / np.max(np.abs(shapes[0, 0]), axis=0)
 
 
 def _seen(shapes: NDArray) -> NDArray:
@@ -194,8 +201,9 @@ def separating_channels(
             continue
         trial = (*channels, cand)
         shapes = channel_shapes(table, trial)
-        weights = 1.0 / np.max(np.abs(shapes[0, 0]), axis=0)
-        m = identifiability(table, shapes, weights=weights, noise_ratio=noise_ratio)
+        m = identifiability(
+            table, shapes, weights=equal_noise_weights(shapes), noise_ratio=noise_ratio
+        )
         if all(not set(m.confused[table.cases.index(c)][k]) & set(cases) for c in cases):
             out.append(cand)
     return out

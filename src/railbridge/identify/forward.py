@@ -54,6 +54,7 @@ __all__ = [
     "CUTOFF_HZ",
     "DampedModes",
     "ModalBasis",
+    "PoleFeatures",
     "damped_modes",
     "exact_poles",
     "modal_basis",
@@ -156,8 +157,22 @@ def modal_basis(scenario: Scenario, *, cutoff_Hz: float = CUTOFF_HZ) -> ModalBas
     )
 
 
+class PoleFeatures:
+    """Frequency f = |λ|/2π and damping ratio ζ = −Re λ/|λ| of the ``poles`` of a record."""
+
+    poles: NDArray
+
+    @property
+    def frequency_Hz(self) -> NDArray:
+        return np.abs(self.poles) / (2.0 * np.pi)
+
+    @property
+    def damping_ratio(self) -> NDArray:
+        return -self.poles.real / np.abs(self.poles)
+
+
 @dataclass(frozen=True)
-class DampedModes:
+class DampedModes(PoleFeatures):
     """Damped modes of one damaged structure, one per pole with Im λ > 0, by frequency.
 
     ``shapes`` (m, n): displacement shapes in basis coordinates (u = Ψ v), unit norm.
@@ -170,14 +185,6 @@ class DampedModes:
     girder_share: NDArray
     component_share: NDArray
     rayleigh_Hz: tuple[float, float]
-
-    @property
-    def frequency_Hz(self) -> NDArray:
-        return np.abs(self.poles) / (2.0 * np.pi)
-
-    @property
-    def damping_ratio(self) -> NDArray:
-        return -self.poles.real / np.abs(self.poles)
 
 
 def _shares(basis: ModalBasis, v: NDArray) -> tuple[NDArray, NDArray]:

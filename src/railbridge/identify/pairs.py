@@ -24,7 +24,12 @@ from itertools import combinations
 import numpy as np
 from numpy.typing import NDArray
 
-from railbridge.identify.forward import damped_modes, scenario_with_damage, spring_coefficients
+from railbridge.identify.forward import (
+    PoleFeatures,
+    damped_modes,
+    scenario_with_damage,
+    spring_coefficients,
+)
 from railbridge.identify.inverse import (
     PRIOR_INTACT,
     RATE_INTERVAL,
@@ -57,7 +62,7 @@ PRIOR_PAIR = 0.2
 
 
 @dataclass(frozen=True)
-class PairTable:
+class PairTable(PoleFeatures):
     """Family modes of every pair hypothesis, arrays over (pair, rate a, rate b, family)."""
 
     single: ModalTable
@@ -67,14 +72,6 @@ class PairTable:
     shapes: NDArray  # (pair, ra, rb, family, m)
     spring_stiffness: NDArray  # (pair, ra, rb, spring)
     spring_damping: NDArray
-
-    @property
-    def frequency_Hz(self) -> NDArray:
-        return np.abs(self.poles) / (2.0 * np.pi)
-
-    @property
-    def damping_ratio(self) -> NDArray:
-        return -self.poles.real / np.abs(self.poles)
 
 
 def _along_b(single: ModalTable, a: int, ra: float, b: int, rates: NDArray) -> tuple:

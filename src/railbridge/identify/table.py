@@ -22,8 +22,10 @@ from scipy.optimize import linear_sum_assignment
 
 from railbridge.bearing.types import DAMAGE_CASES
 from railbridge.identify.forward import (
+    GIRDER_SHARE,
     DampedModes,
     ModalBasis,
+    PoleFeatures,
     damped_modes,
     scenario_with_damage,
     spring_coefficients,
@@ -46,8 +48,6 @@ RATE_STEP = 0.02
 MAX_RATE = 0.9
 #: Highest frequency of a family (the band of an operational modal analysis of the deck).
 F_MAX_HZ = 25.0
-#: A family is a girder mode if the girders carry at least this share of its energy.
-GIRDER_SHARE = 0.5
 _COMPONENT_NAMES = ("longitudinal", "lateral", "vertical", "torsion")
 
 #: Result variables a channel may read, and what they measure.
@@ -112,7 +112,7 @@ def track(previous: NDArray, modes: DampedModes) -> NDArray:
 
 
 @dataclass(frozen=True)
-class ModalTable:
+class ModalTable(PoleFeatures):
     """Damped family modes of every hypothesis.
 
     Arrays are over (case, rate, family): ``cases`` 1..8, ``rates`` 0 … :data:`MAX_RATE`;
@@ -128,14 +128,6 @@ class ModalTable:
     shapes: NDArray
     spring_stiffness: NDArray
     spring_damping: NDArray
-
-    @property
-    def frequency_Hz(self) -> NDArray:
-        return np.abs(self.poles) / (2.0 * np.pi)
-
-    @property
-    def damping_ratio(self) -> NDArray:
-        return -self.poles.real / np.abs(self.poles)
 
 
 def modal_table(

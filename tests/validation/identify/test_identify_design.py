@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from railbridge.identify.design import identifiability
+from railbridge.identify.design import equal_noise_weights, identifiability
 from railbridge.identify.table import Channel, channel_shapes
 
 MID = (
@@ -19,8 +19,7 @@ FX = Channel("bearing_force", "span1.fixed.x")
 
 def _map(table, channels, noise=0.05):
     shapes = channel_shapes(table, channels)
-    weights = 1.0 / np.max(np.abs(shapes[0, 0]), axis=0)
-    return identifiability(table, shapes, weights=weights, noise_ratio=noise)
+    return identifiability(table, shapes, weights=equal_noise_weights(shapes), noise_ratio=noise)
 
 
 def test_mid_span_channels_cannot_see_x_damage_and_confuse_mirror_pairs(table):
