@@ -13,26 +13,50 @@ from pathlib import Path
 from railbridge.identify.api import design_channels, hypothesis_table, identify
 from railbridge.identify.design import equal_noise_weights, identifiability
 from railbridge.identify.measurement import read_measurement
+from railbridge.identify.quasistatic import design_map as qs_design_map
+from railbridge.identify.quasistatic import (
+    passage_of,
+    quasi_static_channels,
+    quasi_static_model,
+)
 from railbridge.identify.table import channel_shapes
 from railbridge.params.loading import default_scenario
 
 VERT = "bridge_midspan_vertical_acceleration[1]"
 LAT = "bridge_midspan_lateral_acceleration[1]"
 FX = "bearing_force[span1.fixed.x]"
-#: The sensor sets scored: what an owner might install.
+DISP = "bridge_midspan_vertical_displacement[1]"
+LOADED_Z = ("bearing_deformation[span1.fixed.z]", "bearing_deformation[span1.x_sliding.z]")
+FAR_Z = ("bearing_deformation[span1.y_sliding.z]", "bearing_deformation[span1.xy_sliding.z]")
+#: The sensor sets scored: what an owner might install. The fixed bearing's x force is a
+#: force channel, so from the third set on the quasi-static features count too.
 SENSOR_SETS = {
     "mid-span vertical": (VERT,),
     "mid-span vertical + lateral": (VERT, LAT),
     "mid-span vertical + lateral + fixed bearing x force": (VERT, LAT, FX),
+    "the three + mid-span vertical displacement": (VERT, LAT, FX, DISP),
+    "the three + loaded-side z bearing deformations": (VERT, LAT, FX, *LOADED_Z),
+    "the three + all four z bearing deformations": (VERT, LAT, FX, *LOADED_Z, *FAR_Z),
 }
+#: The blind passages' train (the measurements say so in train_n_cars).
+N_CARS = 1
 
 
 def design_map(labels: tuple[str, ...]):
-    """The sensor set's identifiability map, made without any measurement."""
+    """The sensor set's identifiability map, made without any measurement (the modal part
+    with equal signal-to-noise on every channel, the quasi-static part for the blind
+    passages' one-car train at 5 % noise)."""
     scenario = default_scenario()
     table = hypothesis_table(scenario, None)
-    shapes = channel_shapes(table, design_channels(list(labels)))
-    return identifiability(table, shapes, weights=equal_noise_weights(shapes))
+    chans = design_channels(list(labels))
+    shapes = channel_shapes(table, chans)
+    rows = quasi_static_channels(chans)
+    qmap = None
+    if rows.size:
+        model = quasi_static_model(table.basis, tuple(chans[i] for i in rows))
+        passage = passage_of(table.basis.scenario, 0.0, None, N_CARS)
+        qmap = qs_design_map(model, passage, table.spring_stiffness, 0.05)
+    return identifiability(table, shapes, weights=equal_noise_weights(shapes), quasi_static=qmap)
 
 
 def expected(dmap, case: int, rate: float) -> str:
@@ -89,8 +113,11 @@ def markdown(folder: Path) -> str:
         rows = score(folder, labels)
         n_ok = sum(r["outcome"] == "yes" for r in rows)
         n_map = sum(r["outcome"] == "as the map says" for r in rows)
+        damaged = [r for r in rows if r["case"] != 0]
+        alone = sum(r["verdict"].cases == (r["case"],) for r in damaged)
         out += [
-            f"### {set_name}: {n_ok} of {len(rows)} found, {n_map} not detected as the map says",
+            f"### {set_name}: {n_ok} of {len(rows)} found, {n_map} not detected as the map "
+            f"says, the damaged bearing named alone in {alone} of {len(damaged)}",
             "",
             "| truth | map | reported | success |",
             "|---|---|---|---|",

@@ -4,10 +4,12 @@ Each measurement is a ``railbridge run`` of the default bridge with one damage c
 a track seed the identification never sees, and a long run-out (free vibration), reduced to
 a few channels with Gaussian sensor noise, *without* the stored scenario (which would give
 the truth away). What the identification may know is written as attributes:
-``train_exit_time_s`` and ``train_speed_km_per_h`` (and, for a single file, each channel's
-``noise_sd``; the blind files leave it out and draw the noise level from 1-5 % of each
-channel's free-decay RMS, so the identification knows neither the seed nor the noise). The
-truth goes to ``truth.json`` beside the files, which only the scoring reads.
+``train_exit_time_s``, ``train_speed_km_per_h`` and ``train_n_cars`` (and, for a single
+file, each variable's ``noise_sd``; the blind files leave it out and draw the noise level
+from 1-5 % of each channel's RMS — of the free decay for the accelerations and the force, of
+the whole record for the quasi-static displacement channels — so the identification knows
+neither the seed nor the noise). The truth goes to ``truth.json`` beside the files, which
+only the scoring reads.
 
     python docs/identify/make_measurements.py RESULT.nc OUT.nc --noise 0.02 --seed 5
     python docs/identify/make_measurements.py --blind OUT_DIR      # every case at 40/80 %
@@ -24,12 +26,25 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-#: The sensor set of the blind test: two mid-span accelerometers and the fixed bearing's
-#: longitudinal force (the only channel that sees the x-damage mode well).
+#: The sensors of the blind test. The first three (two mid-span accelerometers and the fixed
+#: bearing's longitudinal force, the only channel that sees the x-damage mode well) feed the
+#: modal features; their noise draws come first, so adding channels leaves them unchanged.
 CHANNELS = {
     "bridge_midspan_vertical_acceleration": None,
     "bridge_midspan_lateral_acceleration": None,
     "bearing_force": ["span1.fixed.x"],
+}
+#: Quasi-static sensors (the train's weight): a mid-span displacement transducer and one
+#: across each vertical bearing of the first span. Their noise is a fraction of the
+#: channel's RMS over the whole record (the quasi-static signal, not the free decay).
+QUASI_STATIC_CHANNELS = {
+    "bridge_midspan_vertical_displacement": None,
+    "bearing_deformation": [
+        "span1.fixed.z",
+        "span1.x_sliding.z",
+        "span1.y_sliding.z",
+        "span1.xy_sliding.z",
+    ],
 }
 RUN_OUT_S = 2.0  # ≥ 1 s of free decay after the settling; ζ₁ 3-4 %: e-fold in 0.8 s
 #: Track seeds of the blind runs: far from the defaults (20221128 …) and from any test's.
@@ -56,10 +71,26 @@ def measurement_from_result(
         noisy = var.copy(data=var.values + sd * rng.standard_normal(var.shape))
         noisy.attrs = {**var.attrs, **({"noise_sd": sd} if state_noise else {})}
         out_vars[name] = noisy
+    for name, sel in QUASI_STATIC_CHANNELS.items():
+        if name not in ds:
+            continue  # a result of a version that did not write it
+        var = ds[name] if sel is None else ds[name].sel(bearing=sel)
+        rms = np.sqrt(np.mean(var.values**2, axis=-1, keepdims=True))
+        sd = noise * rms
+        noisy = var.copy(data=var.values + sd * rng.standard_normal(var.shape))
+        noisy.attrs = dict(var.attrs)
+        if state_noise and sd.size == 1:
+            noisy.attrs["noise_sd"] = float(sd.ravel()[0])
+        elif state_noise:
+            # one noise level per variable in the file format: the largest is stated
+            noisy = var.copy(data=var.values + float(sd.max()) * rng.standard_normal(var.shape))
+            noisy.attrs = {**var.attrs, "noise_sd": float(sd.max())}
+        out_vars[name] = noisy
     m = xr.Dataset(out_vars)
     m.attrs = {
         "train_exit_time_s": exit_s,
         "train_speed_km_per_h": float(sc["train"]["speed_km_per_h"]),
+        "train_n_cars": int(sc["train"]["n_cars"]),
         "source": "railbridge run, reduced by docs/identify/make_measurements.py",
     }
     m.to_netcdf(out, engine="h5netcdf")

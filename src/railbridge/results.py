@@ -498,6 +498,14 @@ def assemble_result(
         "N",
         "bearing force K d + C dd/dt, d = girder - pier (z < 0: compression)",
     )
+    # What a displacement transducer across the bearing reads: the quasi-static features of
+    # the identification rest on it (railbridge.identify.quasistatic).
+    extra["bearing_deformation"] = (
+        ("bearing", "time"),
+        decimate(history.observed_displacement[:, n_mid:], k, dt).T,
+        "m",
+        "bearing deformation d = girder - pier (z < 0: compression)",
+    )
     return make_result(
         time_s=t_out,
         n_spans=n_spans,

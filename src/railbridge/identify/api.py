@@ -22,13 +22,30 @@ from railbridge.identify.inverse import SHAPE_SHARE, Posterior, Verdict, posteri
 from railbridge.identify.measurement import Measurement
 from railbridge.identify.oma import IdentifiedMode, free_decay_modes
 from railbridge.identify.pairs import PairTable, PairVerdict, pair_shapes, pair_table, pair_verdict
+from railbridge.identify.quasistatic import (
+    QuasiStaticEvidence,
+    QuasiStaticMap,
+    estimate_noise_sd,
+    passage_of,
+    quasi_static_evidence,
+)
 from railbridge.identify.table import F_MAX_HZ, Channel, ModalTable, channel_shapes, modal_table
 from railbridge.params.scenario import Scenario
 
-__all__ = ["F_MIN_HZ", "Identification", "channel_weights", "hypothesis_table", "identify"]
+__all__ = [
+    "F_MIN_HZ",
+    "MIN_MODAL_SNR",
+    "Identification",
+    "channel_weights",
+    "hypothesis_table",
+    "identify",
+    "modal_channels",
+]
 
 #: Lowest frequency of the modal analysis (below the lowest family, 3.9 Hz, by a wide margin).
 F_MIN_HZ = 1.0
+#: Least free-decay RMS over noise of a channel in the modal analysis.
+MIN_MODAL_SNR = 3.0
 
 
 @dataclass(frozen=True)
@@ -46,15 +63,21 @@ class Identification:
     noise_ratio: float
     separating: tuple[Channel, ...] = ()  # channels that would split the verdict's case set
     pairs: PairVerdict | None = None  # with pairs=True: one damage against two
+    quasi_static: QuasiStaticEvidence | None = None  # the weight's response, if measured
+    modal_channels: tuple[Channel, ...] = ()  # the channels of the modal analysis
+
+    def best(self) -> tuple[int, int]:
+        """(case, rate) index of the verdict's hypothesis: (0, 0) when intact, else the most
+        probable one."""
+        if self.verdict.intact:
+            return 0, 0
+        prob = self.posterior.probability
+        ci, ri = np.unravel_index(int(np.argmax(prob)), prob.shape)
+        return int(ci), int(ri)
 
     def matched_families(self) -> tuple[str | None, ...]:
         """Family of each measured mode at the most probable hypothesis (None: spurious)."""
-        if self.verdict.intact:
-            ci, ri = 0, 0
-        else:
-            ci, ri = np.unravel_index(
-                int(np.argmax(self.posterior.probability)), self.posterior.probability.shape
-            )
+        ci, ri = self.best()
         fam = self.posterior.assignment[ci, ri]
         return tuple(self.table.families[j] if j >= 0 else None for j in fam)
 
@@ -78,6 +101,28 @@ def channel_weights(measurement: Measurement, free: NDArray) -> NDArray:
     return 1.0 / np.where(level > 0.0, level, 1.0)
 
 
+def modal_channels(measurement: Measurement) -> Measurement:
+    """The channels of the modal analysis: the accelerations and forces whose free decay
+    stands above their noise (RMS ≥ :data:`MIN_MODAL_SNR` × the noise, as given or
+    estimated from second differences); displacement channels only where there is none of
+    those. A displacement transducer is sized for the train's weight: its free decay is weak
+    at the higher modes (∝ a/ω²), it carries the quasi-static features, and in the blind
+    test the four z bearing deformations in the modal analysis cost the y damage its
+    detection (docs/identify.md)."""
+    _, free = measurement.free_decay()
+    rms = np.sqrt(np.mean((free - free.mean(axis=1, keepdims=True)) ** 2, axis=1))
+    noise = np.where(
+        np.isfinite(measurement.noise_sd), measurement.noise_sd, estimate_noise_sd(free)
+    )
+    above = rms >= MIN_MODAL_SNR * noise
+    dynamic = np.array([ch.kind != "displacement" for ch in measurement.channels])
+    keep = above & dynamic if np.any(above & dynamic) else above
+    if not np.any(keep):
+        keep = rms >= np.max(rms)  # the best of them rather than none
+    labels = tuple(ch.label for ch, k in zip(measurement.channels, keep, strict=True) if k)
+    return measurement.select(labels)
+
+
 def _noise_ratio(measurement: Measurement, free: NDArray) -> float:
     """Noise over the free decay's RMS (the map's ν); 5 % where no noise is given."""
     if not np.any(np.isfinite(measurement.noise_sd)):
@@ -93,11 +138,15 @@ def identify(
     *,
     table: ModalTable | None = None,
     pairs: bool = False,
+    quasi_static: bool = True,
 ) -> Identification:
     """Identify the bearing damage of ``scenario``'s bridge from ``measurement``; with
-    ``pairs``, weigh two damaged bearings against one (:mod:`.pairs`, ≈ 1 min more)."""
-    t, y = measurement.free_decay()
-    weights = channel_weights(measurement, y)
+    ``pairs``, weigh two damaged bearings against one (:mod:`.pairs`, ≈ 1 min more);
+    ``quasi_static`` False leaves out the displacement and force channels' response to the
+    train's weight (:mod:`.quasistatic`; the modal features alone)."""
+    modal = modal_channels(measurement)
+    t, y = modal.free_decay()
+    weights = channel_weights(modal, y)
     tab = table or hypothesis_table(scenario, measurement.speed_km_per_h)
     modes = free_decay_modes(
         t,
@@ -107,11 +156,23 @@ def identify(
         max_modes=len(tab.families) + 2,
         channel_scale=1.0 / weights,
     )
-    shapes = channel_shapes(tab, measurement.channels)
-    post = posterior(tab, modes, shapes, weights=weights)
-    nu = _noise_ratio(measurement, y)
+    shapes = channel_shapes(tab, modal.channels)
+    qs = quasi_static_evidence(measurement, tab) if quasi_static else None
+    used = qs is not None and qs.rejected is None
+    post = posterior(tab, modes, shapes, weights=weights, extra_cost=qs.cost if used else None)
+    nu = _noise_ratio(modal, y)
     result = Identification(
-        measurement, scenario, tuple(modes), tab, shapes, post, verdict(post), None, nu
+        measurement,
+        scenario,
+        tuple(modes),
+        tab,
+        shapes,
+        post,
+        verdict(post),
+        None,
+        nu,
+        quasi_static=qs,
+        modal_channels=modal.channels,
     )
     # the map of what this measurement showed: the families its modes were matched to
     matched = result.matched_families()
@@ -119,17 +180,43 @@ def identify(
     strong = tuple(
         f for f, m in zip(matched, modes, strict=True) if f and m.energy_share >= SHAPE_SHARE
     )
+    qmap = None
+    if used:
+        eps = qs.uncertainty.channel_rel(qs.model)
+        qmap = QuasiStaticMap(qs.features, qs.predicted, qs.uncertainty, eps)
     design = identifiability(
-        tab, shapes, weights=weights, noise_ratio=nu, families=shown, shape_families=strong
+        tab,
+        shapes,
+        weights=weights,
+        noise_ratio=nu,
+        families=shown,
+        shape_families=strong,
+        quasi_static=qmap,
     )
     v = result.verdict
     split = ()
     if len(v.cases) > 1:
-        split = tuple(separating_channels(tab, measurement.channels, v.cases, v.rate_map))
+        passage = passage_of(
+            tab.basis.scenario,
+            measurement.exit_time_s,
+            measurement.speed_km_per_h,
+            measurement.n_cars,
+        )
+        split = tuple(
+            separating_channels(tab, measurement.channels, v.cases, v.rate_map, passage=passage)
+        )
     two = None
     if pairs and not v.intact:
         pt = _pairs_of(tab)
-        two = pair_verdict(post, pt, modes, pair_shapes(pt, measurement.channels), weights=weights)
+        extra = qs.costs_for(pt.spring_stiffness, (1, 2))[0] if used else None
+        two = pair_verdict(
+            post,
+            pt,
+            modes,
+            pair_shapes(pt, modal.channels),
+            weights=weights,
+            extra_cost=extra,
+        )
     return replace(result, design=design, separating=split, pairs=two)
 
 

@@ -17,6 +17,12 @@ _DEFAULT_DESIGN = "bridge_midspan_vertical_acceleration[1],bridge_midspan_latera
 def _design(scenario, channels: str, noise_ratio: float, speed: float | None) -> list[str]:
     from railbridge.identify.api import design_channels, hypothesis_table
     from railbridge.identify.design import equal_noise_weights, identifiability
+    from railbridge.identify.quasistatic import (
+        design_map,
+        passage_of,
+        quasi_static_channels,
+        quasi_static_model,
+    )
     from railbridge.identify.report import design_lines
     from railbridge.identify.table import CHANNEL_VARIABLES, channel_shapes
 
@@ -35,8 +41,18 @@ def _design(scenario, channels: str, noise_ratio: float, speed: float | None) ->
                 f"--channels: bearing {ch.index!r} unknown; allowed: " + ", ".join(labels)
             )
     shapes = channel_shapes(table, chans)
+    qs_rows = quasi_static_channels(chans)
+    qmap = None
+    if qs_rows.size:  # the weight of the scenario's train, at its speed
+        model = quasi_static_model(table.basis, tuple(chans[i] for i in qs_rows))
+        passage = passage_of(table.basis.scenario, 0.0, speed, None)
+        qmap = design_map(model, passage, table.spring_stiffness, noise_ratio)
     design = identifiability(
-        table, shapes, weights=equal_noise_weights(shapes), noise_ratio=noise_ratio
+        table,
+        shapes,
+        weights=equal_noise_weights(shapes),
+        noise_ratio=noise_ratio,
+        quasi_static=qmap,
     )
     head = [f"Identifiability map: {', '.join(ch.label for ch in chans)}", ""]
     return head + design_lines(design)
@@ -54,12 +70,17 @@ def _design(scenario, channels: str, noise_ratio: float, speed: float | None) ->
     "-o",
     "--out-dir",
     type=click.Path(file_okay=False, path_type=Path),
-    help="Write identification.md, identification.json and posterior.png here.",
+    help="Write identification.md, identification.json, posterior.png (and quasi_static.png) here.",
 )
 @click.option(
     "--pairs",
     is_flag=True,
     help="Also weigh two damaged bearings against one (every pair of cases; ~1 min more).",
+)
+@click.option(
+    "--modal-only",
+    is_flag=True,
+    help="Leave out the displacement and force channels' response to the train's weight.",
 )
 @click.option(
     "--design", is_flag=True, help="Print the identifiability map of --channels and exit."
@@ -75,7 +96,8 @@ def _design(scenario, channels: str, noise_ratio: float, speed: float | None) ->
     type=click.FloatRange(0.0, 1.0),
     default=0.05,
     show_default=True,
-    help="(--design) Sensor noise over the free decay's RMS.",
+    help="(--design) Sensor noise over the free decay's RMS (a displacement or force "
+    "channel: also over its RMS during the passage).",
 )
 @guard
 def identify(
@@ -83,14 +105,16 @@ def identify(
     scenario_path: Path | None,
     out_dir: Path | None,
     pairs: bool,
+    modal_only: bool,
     design: bool,
     channels: str,
     noise_ratio: float,
 ) -> None:
     """Identify a bearing damage from MEASUREMENT (a NetCDF file of result variables).
 
-    The modes of the free vibration after the train has left are compared with every damage
-    case of seed Table 3 at rates 0-90 % (docs/identify.md).
+    The modes of the free vibration after the train has left, and the displacement and
+    force channels' low-passed response to the train's weight, are compared with every
+    damage case of seed Table 3 at rates 0-90 % (docs/identify.md).
     """
     from railbridge.params import load_scenario
 
@@ -110,7 +134,7 @@ def identify(
 
         check_output_path(out_dir / "identification.md")
     meas = read_measurement(measurement)
-    result = run_identify(meas, sc, pairs=pairs)
+    result = run_identify(meas, sc, pairs=pairs, quasi_static=not modal_only)
     for line in identification_lines(result):
         click.echo(line)
     if meas.ignored:

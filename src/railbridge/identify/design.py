@@ -12,13 +12,16 @@ hypothesis h is told apart from a when the separation of the seen families' feat
         + \Big(\frac{ζ_{aj} - ζ_{hj}}{σ_{ζ,j}}\Big)^2
         + \Big(\frac{1 - \mathrm{MAC}(φ_{aj}, φ_{hj})}{σ_\mathrm{MAC}}\Big)^2
 
-exceeds :data:`SEPARATION` (3 σ) for *every* rate of h's case: no rate of that case
-explains the data. The variances are the inverse step's floor
-(:class:`railbridge.identify.inverse.Uncertainty`) plus an identification error that grows
-with the noise-to-signal ratio ν and the damping (a heavily damped mode decays into the
-noise sooner): sd_f/f = νζ/2, sd_ζ = νζ — a rule of thumb that bounds what ERA gave on the
-synthetic decays of ``tests/validation/identify/test_identify_oma.py`` (5 % noise: 0.2 %
-and 0.001 for ζ = 0.11).
+exceeds :data:`SEPARATION` (3 σ) for *every* rate of h's case: no rate of that case explains
+the data. The MAC of a family runs over the channels where a's signal of it is at least
+:data:`VISIBLE` of the channel's largest (a smaller component is noise in ERA), and needs
+two of them. The quasi-static channels add the χ² of their amplitudes
+(:class:`railbridge.identify.quasistatic.QuasiStaticMap`). The variances are the inverse
+step's floor (:class:`railbridge.identify.inverse.Uncertainty`) plus an identification error
+that grows with the noise-to-signal ratio ν and the damping (a heavily damped mode decays
+into the noise sooner): sd_f/f = νζ/2, sd_ζ = νζ — a rule of thumb that bounds what ERA gave
+on the synthetic decays of ``tests/validation/identify/test_identify_oma.py`` (5 % noise:
+0.2 % and 0.001 for ζ = 0.11).
 """
 
 from __future__ import annotations
@@ -29,6 +32,14 @@ import numpy as np
 from numpy.typing import NDArray
 
 from railbridge.identify.inverse import Uncertainty
+from railbridge.identify.quasistatic import (
+    Passage,
+    QuasiStaticMap,
+    design_map,
+    quasi_static_channels,
+    quasi_static_model,
+    subset,
+)
 from railbridge.identify.table import Channel, ModalTable, channel_shapes
 
 __all__ = [
@@ -106,10 +117,17 @@ def _d2(
     shaped = seen & shaped
     if shapes.shape[-1] > 1 and np.any(shaped):
         pa = shapes[ci, ri][shaped]  # (fam, ch)
-        ph = shapes[..., shaped, :]
+        # a family's shape counts at the channels that see it (VISIBLE of the channel's
+        # largest family): a component below that is the noise's, not the mode's, in ERA
+        top = np.max(np.abs(shapes[ci, ri]), axis=0)
+        at = np.abs(pa) >= VISIBLE * np.where(top > 0.0, top, 1.0)
+        pa = np.where(at, pa, 0.0)
+        ph = np.where(at, shapes[..., shaped, :], 0.0)
         num = np.abs(np.einsum("fk,crfk->crf", pa.conj(), ph)) ** 2
         den = np.sum(np.abs(pa) ** 2, -1) * np.sum(np.abs(ph) ** 2, -1)
-        d2 += np.sum(((1.0 - num / np.where(den > 0, den, 1.0)) / unc.mac_sd) ** 2, axis=-1)
+        mac = np.where(den > 0, num / np.where(den > 0, den, 1.0), 1.0)
+        mac = np.where(np.sum(at, axis=-1) >= 2, mac, 1.0)  # one channel: no shape
+        d2 += np.sum(((1.0 - mac) / unc.mac_sd) ** 2, axis=-1)
     return d2
 
 
@@ -123,6 +141,7 @@ def identifiability(
     uncertainty: Uncertainty | None = None,
     families: tuple[str, ...] | None = None,
     shape_families: tuple[str, ...] | None = None,
+    quasi_static: QuasiStaticMap | None = None,
 ) -> Identifiability:
     """The map for the channels whose predicted signals are ``shapes`` (case, rate, family,
     channel) (:func:`railbridge.identify.table.channel_shapes`), weighed by ``weights``
@@ -132,7 +151,9 @@ def identifiability(
     default: the families the channels see by :data:`VISIBLE` up to :data:`SEEN_F_MAX_HZ`.
     ``shape_families``: those whose shapes count (the inverse step's rule,
     :data:`railbridge.identify.inverse.SHAPE_SHARE`); default: the seen ones damped at most
-    :data:`SHAPED_ZETA_MAX`."""
+    :data:`SHAPED_ZETA_MAX`. ``quasi_static``: the displacement and force channels'
+    response to the train's weight (:class:`railbridge.identify.quasistatic.QuasiStaticMap`),
+    whose χ² adds to d²."""
     unc = uncertainty or Uncertainty()
     w = np.ones(shapes.shape[-1]) if weights is None else np.asarray(weights, float)
     s = shapes * w
@@ -152,6 +173,8 @@ def identifiability(
             ri = int(np.argmin(np.abs(table.rates - rate)))
             seen = _seen(s[ci, ri]) & low if given is None else given
             d2 = _d2(table, s, (ci, ri), seen, shaped, unc, noise_ratio)
+            if quasi_static is not None:
+                d2 = d2 + quasi_static.d2((ci, ri))
             detected[ci, k] = d2[ci, 0] > SEPARATION
             others = [
                 table.cases[cj]
@@ -178,15 +201,19 @@ def separating_channels(
     rate: float,
     *,
     noise_ratio: float = 0.05,
+    passage: Passage | None = None,
 ) -> list[Channel]:
     """Channels not in ``channels`` whose addition tells every pair of ``cases`` apart at
     ``rate`` (equal signal-to-noise on every channel; the map's default families): what a
-    missing channel costs when a verdict is a set of cases."""
+    missing channel costs when a verdict is a set of cases. With the train's ``passage``
+    the displacement and force channels count their quasi-static response too."""
     structure = table.basis.structure
     spans = range(1, structure.midspan_vertical_dof.size + 1)
+    midspan = ("acceleration", "displacement") if passage is not None else ("acceleration",)
     candidates = [
-        Channel(v, s)
-        for v in ("bridge_midspan_vertical_acceleration", "bridge_midspan_lateral_acceleration")
+        Channel(f"bridge_midspan_{d}_{kind}", s)
+        for kind in midspan
+        for d in ("vertical", "lateral")
         for s in spans
     ] + [
         Channel(v, label)
@@ -195,14 +222,25 @@ def separating_channels(
     ]
     have = {ch.label for ch in channels}
     k = int(np.argmin(np.abs(np.asarray(DESIGN_RATES) - rate)))
+    everything = (*channels, *(c for c in candidates if c.label not in have))
+    qs_idx = list(quasi_static_channels(everything)) if passage is not None else []
+    qs_model = None
+    if qs_idx:
+        qs_model = quasi_static_model(table.basis, tuple(everything[i] for i in qs_idx))
     out = []
-    for cand in candidates:
-        if cand.label in have:
-            continue
+    for j, cand in enumerate(everything[len(channels) :], start=len(channels)):
         trial = (*channels, cand)
         shapes = channel_shapes(table, trial)
+        rows = [qs_idx.index(i) for i in (*range(len(channels)), j) if i in qs_idx]
+        qmap = None
+        if rows and qs_model is not None and passage is not None:
+            qmap = design_map(subset(qs_model, rows), passage, table.spring_stiffness, noise_ratio)
         m = identifiability(
-            table, shapes, weights=equal_noise_weights(shapes), noise_ratio=noise_ratio
+            table,
+            shapes,
+            weights=equal_noise_weights(shapes),
+            noise_ratio=noise_ratio,
+            quasi_static=qmap,
         )
         if all(not set(m.confused[table.cases.index(c)][k]) & set(cases) for c in cases):
             out.append(cand)

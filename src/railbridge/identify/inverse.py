@@ -192,18 +192,24 @@ def posterior(
     *,
     weights: NDArray | None = None,
     uncertainty: Uncertainty | None = None,
+    extra_cost: NDArray | None = None,
 ) -> Posterior:
     """Posterior over the table's hypotheses given the measured modes (module docstring).
 
     ``channel_shapes`` (case, rate, family, channel): the predicted complex signal of every
     family at the measured channels (:func:`railbridge.identify.table.channel_shapes`), in
     the channels' units like the measured shapes; ``weights`` (channel,): 1 / noise level
-    of each channel, so that channels of other units weigh alike in the MAC.
+    of each channel, so that channels of other units weigh alike in the MAC;
+    ``extra_cost`` (case, rate): the negative log-likelihood of independent evidence (the
+    quasi-static features, :mod:`railbridge.identify.quasistatic`), added to the modal one.
     """
     unc = uncertainty or Uncertainty()
     cost, assignment = hypothesis_costs(
         table.frequency_Hz, table.damping_ratio, channel_shapes, measured, weights, unc
     )
+    if extra_cost is not None:
+        # the intact column holds one hypothesis; every rate-0 cell is the same bridge
+        cost = cost + np.asarray(extra_cost, float)
     n_c, n_r = cost.shape
     log_prior = np.full((n_c, n_r), np.log((1.0 - PRIOR_INTACT) / (n_c * (n_r - 1))))
     log_prior[:, 0] = -np.inf

@@ -9,11 +9,16 @@ dims ``railbridge run`` writes (``span`` or ``bearing`` and ``time``). Optional:
   (end of record − ``run.run_out_time_s``);
 * dataset attr ``train_speed_km_per_h`` (the loop law's bearing damping depends on it;
   default: the identification scenario's speed);
+* dataset attr ``train_n_cars``: the number of cars of the passing train, of the
+  identification scenario's vehicle (the quasi-static features need the axles' positions
+  and loads; default: the scenario's);
 * variable attr ``noise_sd``: the sensor's noise standard deviation, in the variable's units
   (default: none given; the channels are then weighed by their RMS).
 
 Variables of other names are ignored and listed; the channels of a variable are the values
-along its non-time dim (span 1 …, bearing labels).
+along its non-time dim (span 1 …, bearing labels). A channel that is NaN throughout is not
+measured (the variables of one file share the ``bearing`` dim, so a force at one bearing
+and deformations at others fill each other's gaps with NaN).
 """
 
 from __future__ import annotations
@@ -51,6 +56,7 @@ class Measurement:
     exit_time_s: float
     speed_km_per_h: float | None
     ignored: tuple[str, ...]
+    n_cars: int | None = None
 
     def select(self, labels: tuple[str, ...]) -> Measurement:
         """The same measurement with only the channels of these labels (``variable[index]``),
@@ -73,17 +79,20 @@ class Measurement:
         return self.time_s[keep], self.data[:, keep]
 
 
-def _exit_from_scenario(path: Path, ds: xr.Dataset) -> tuple[float | None, float | None]:
+def _exit_from_scenario(
+    path: Path, ds: xr.Dataset
+) -> tuple[float | None, float | None, int | None]:
     text = ds.attrs.get("scenario")
     if not isinstance(text, str):
-        return None, None
+        return None, None, None
     try:
         data = tomllib.loads(text)
         run_out = float(data["run"]["run_out_time_s"])
         speed = float(data["train"]["speed_km_per_h"])
+        n_cars = int(data["train"]["n_cars"])
     except (tomllib.TOMLDecodeError, KeyError, TypeError, ValueError) as exc:
         raise InputError(f"{path}: its stored scenario cannot be read ({exc})") from None
-    return float(ds["time"].values[-1]) - run_out, speed
+    return float(ds["time"].values[-1]) - run_out, speed, n_cars
 
 
 def _channels_of(path: Path, ds: xr.Dataset) -> tuple[list[Channel], list[NDArray], list[float]]:
@@ -107,6 +116,8 @@ def _channels_of(path: Path, ds: xr.Dataset) -> tuple[list[Channel], list[NDArra
         for value in var[dim].values:
             index = int(value) if dim == "span" else str(value)
             row = np.asarray(var.sel({dim: value}).values, float)
+            if np.all(np.isnan(row)):
+                continue  # not measured (variables of one file share the bearing dim)
             if not np.all(np.isfinite(row)):
                 raise InputError(f"{path}: {name}[{index}] holds NaN or inf; allowed: finite")
             channels.append(Channel(name, index))
@@ -143,11 +154,20 @@ def read_measurement(path: str | Path) -> Measurement:
             f"{path}: no channel railbridge identify reads; allowed variables: "
             + ", ".join(CHANNEL_VARIABLES)
         )
-    exit_s, speed = _exit_from_scenario(path, ds)
+    exit_s, speed, n_cars = _exit_from_scenario(path, ds)
     if "train_exit_time_s" in ds.attrs:
         exit_s = float(ds.attrs["train_exit_time_s"])
     if "train_speed_km_per_h" in ds.attrs:
         speed = float(ds.attrs["train_speed_km_per_h"])
+    if "train_n_cars" in ds.attrs:
+        value = ds.attrs["train_n_cars"]
+        if isinstance(value, np.ndarray):
+            value = value.ravel()[0] if value.size == 1 else value.tolist()
+        if isinstance(value, np.generic):
+            value = value.item()
+        if not (isinstance(value, int) and not isinstance(value, bool) and value >= 1):
+            raise InputError(f"{path}: train_n_cars = {value!r}; allowed: an integer ≥ 1")
+        n_cars = int(value)
     if exit_s is None:
         raise InputError(
             f"{path}: when the train left the bridge is not given; allowed: the attribute "
@@ -170,4 +190,5 @@ def read_measurement(path: str | Path) -> Measurement:
         exit_time_s=float(exit_s),
         speed_km_per_h=speed,
         ignored=ignored,
+        n_cars=n_cars,
     )

@@ -12,8 +12,8 @@ P(intact) = 0.5, P(one damage) = 0.5 (1 − :data:`PRIOR_PAIR`), P(two) = 0.5 :d
 each spread evenly over its hypotheses: two damages are less likely a priori than one, and a
 two-damage hypothesis must explain the data better to win (Occam's factor is the spread of
 its prior over 28 × 64 hypotheses against 8 × 45). The grid is coarse, so each prediction
-carries the grid's own error (:func:`_grid_sd`): a truth between grid points is not
-penalised as a miss.
+carries the grid's own error (:func:`railbridge.identify.table.rate_grid_sd`): a truth
+between grid points is not penalised as a miss.
 """
 
 from __future__ import annotations
@@ -39,7 +39,14 @@ from railbridge.identify.inverse import (
     hypothesis_costs,
 )
 from railbridge.identify.oma import IdentifiedMode
-from railbridge.identify.table import F_MAX_HZ, Channel, ModalTable, channel_shapes, track
+from railbridge.identify.table import (
+    F_MAX_HZ,
+    Channel,
+    ModalTable,
+    channel_shapes,
+    rate_grid_sd,
+    track,
+)
 
 __all__ = [
     "PAIR_MAX_RATE",
@@ -127,17 +134,6 @@ def pair_shapes(table: PairTable, channels: tuple[Channel, ...]) -> NDArray:
     return out.reshape(n_p, n_r, n_r, *out.shape[-2:])
 
 
-def _grid_sd(x: NDArray) -> NDArray:
-    """The coarse grid's own error of a feature x (pair, ra, rb, family): a truth between
-    grid points is up to half a step away in each rate, uniformly, so the error's variance
-    is (Δ_a² + Δ_b²)/12 with Δ the change over one step (one-sided at the grid's ends)."""
-    da = np.abs(np.diff(x, axis=1))
-    db = np.abs(np.diff(x, axis=2))
-    da = np.concatenate([da, da[:, -1:]], axis=1)
-    db = np.concatenate([db, db[:, :, -1:]], axis=2)
-    return np.sqrt((da**2 + db**2) / 12.0)
-
-
 @dataclass(frozen=True)
 class PairVerdict:
     """One or two damaged bearings: P(two | damaged), the best pair and each rate's 90 %
@@ -158,11 +154,16 @@ def pair_verdict(
     *,
     weights: NDArray | None = None,
     uncertainty: Uncertainty | None = None,
+    extra_cost: NDArray | None = None,
 ) -> PairVerdict:
-    """Compare the two-damage hypotheses with ``single``'s (module docstring)."""
+    """Compare the two-damage hypotheses with ``single``'s (module docstring);
+    ``extra_cost`` (pair, ra, rb): independent evidence (the quasi-static features)."""
     unc = uncertainty or Uncertainty()
     f, z = table.frequency_Hz, table.damping_ratio
-    cost, _ = hypothesis_costs(f, z, shapes, measured, weights, unc, (_grid_sd(f), _grid_sd(z)))
+    grid_error = (rate_grid_sd(f, (1, 2)), rate_grid_sd(z, (1, 2)))
+    cost, _ = hypothesis_costs(f, z, shapes, measured, weights, unc, grid_error)
+    if extra_cost is not None:
+        cost = cost + np.asarray(extra_cost, float)
     n_single = single.cost.shape[0] * (single.cost.shape[1] - 1)
     log_single = np.log((1 - PRIOR_INTACT) * (1 - PRIOR_PAIR) / n_single) - single.cost[:, 1:]
     log_pair = np.log((1 - PRIOR_INTACT) * PRIOR_PAIR / cost.size) - cost

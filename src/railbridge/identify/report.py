@@ -11,8 +11,15 @@ import numpy as np
 from railbridge.bearing.types import DAMAGE_CASES
 from railbridge.identify.design import Identifiability
 from railbridge.identify.inverse import INTACT_BELOW
+from railbridge.identify.quasistatic import LOWPASS_HZ
 
-__all__ = ["design_lines", "identification_json", "identification_lines", "write_report"]
+__all__ = [
+    "design_lines",
+    "identification_json",
+    "identification_lines",
+    "quasi_static_lines",
+    "write_report",
+]
 
 
 def _case_name(case: int) -> str:
@@ -46,10 +53,18 @@ def design_lines(design: Identifiability) -> list[str]:
 
 def identification_lines(ident) -> list[str]:
     """The verdict and the modes, as Markdown."""
+    from railbridge.identify.api import MIN_MODAL_SNR
+
     v, m = ident.verdict, ident.measurement
     lines = [f"# Bearing identification: {m.path.name}", ""]
     chans = ", ".join(ch.label for ch in m.channels)
     lines.append(f"Channels: {chans}.")
+    left_out = [ch.label for ch in m.channels if ch not in ident.modal_channels]
+    if left_out:
+        lines.append(
+            "Not in the modal analysis (a displacement beside accelerometers, or a free decay "
+            f"within {MIN_MODAL_SNR:g} × the noise): " + ", ".join(left_out) + "."
+        )
     speed = m.speed_km_per_h or ident.scenario.train.speed_km_per_h
     lines.append(
         f"Free decay from {m.exit_time_s + 0.05:.3f} s to {m.time_s[-1]:.3f} s; train speed "
@@ -98,8 +113,40 @@ def identification_lines(ident) -> list[str]:
         )
     if not ident.modes:
         lines.append("| (no stable mode in the free decay) | | | |")
+    lines += quasi_static_lines(ident)
     lines += ["", "## Identifiability of these channels", ""]
     lines += design_lines(ident.design)
+    return lines
+
+
+def quasi_static_lines(ident) -> list[str]:
+    """The amplitudes of the displacement and force channels against the intact bridge and
+    the verdict's hypothesis (none: a line saying what was not measured)."""
+    qs = ident.quasi_static
+    if qs is None:
+        return [
+            "",
+            "No displacement or force channel covers the passage: the quasi-static features "
+            "(the response to the train's weight) are not used.",
+        ]
+    if qs.rejected:
+        return ["", f"Quasi-static features not used: {qs.rejected}."]
+    ci, ri = ident.best()
+    s = float(qs.scale[ci, ri])
+    lines = [
+        "",
+        f"## Quasi-static features (low-passed at {LOWPASS_HZ:g} Hz, {qs.passage.axle_loads_N.size}"
+        f" axles at {3.6 * qs.passage.speed_m_per_s:g} km/h)",
+        "",
+        f"Amplitude against the intact prediction; the verdict's hypothesis with the train's "
+        f"weight scaled by s = {s:.3f}.",
+        "",
+        "| channel | measured | intact | verdict's hypothesis |",
+        "|---|---|---|---|",
+    ]
+    for i, ch in enumerate(qs.channels):
+        a, sd = qs.features.amplitude[i], qs.features.noise_sd[i]
+        lines.append(f"| {ch.label} | {a:.3f} ± {sd:.3f} | 1 | {s * qs.predicted[ci, ri, i]:.3f} |")
     return lines
 
 
@@ -125,6 +172,17 @@ def identification_json(ident) -> dict:
             }
             for m, fam in zip(ident.modes, ident.matched_families(), strict=True)
         ],
+        "quasi_static": None
+        if ident.quasi_static is None or ident.quasi_static.rejected
+        else {
+            "channels": [ch.label for ch in ident.quasi_static.channels],
+            "amplitude": ident.quasi_static.features.amplitude.tolist(),
+            "amplitude_sd": ident.quasi_static.features.noise_sd.tolist(),
+            "predicted_at_verdict": (
+                ident.quasi_static.predicted[ident.best()]
+                * float(ident.quasi_static.scale[ident.best()])
+            ).tolist(),
+        },
         "two_damages": None
         if ident.pairs is None
         else {
@@ -143,8 +201,9 @@ def identification_json(ident) -> dict:
 
 
 def write_report(ident, out_dir: Path) -> list[Path]:
-    """identification.md, identification.json and posterior.png in ``out_dir``."""
-    from railbridge.identify.figures import posterior_figure
+    """identification.md, identification.json, posterior.png (and quasi_static.png when a
+    displacement or force channel covers the passage) in ``out_dir``."""
+    from railbridge.identify.figures import posterior_figure, quasi_static_figure
     from railbridge.outputs import atomic_path
 
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -156,4 +215,7 @@ def write_report(ident, out_dir: Path) -> list[Path]:
     with atomic_path(js) as tmp:
         Path(tmp).write_text(json.dumps(identification_json(ident), indent=1), encoding="utf-8")
     posterior_figure(ident, png)
-    return [md, js, png]
+    out = [md, js, png]
+    if ident.quasi_static is not None and not ident.quasi_static.rejected:
+        out.append(quasi_static_figure(ident, out_dir / "quasi_static.png"))
+    return out

@@ -30,15 +30,18 @@ from railbridge.identify.forward import (
     scenario_with_damage,
     spring_coefficients,
 )
+from railbridge.structure.model import Structure
 
 __all__ = [
     "CHANNEL_VARIABLES",
     "RATE_STEP",
     "Channel",
     "ModalTable",
+    "channel_locations",
     "channel_shapes",
     "families_of",
     "modal_table",
+    "rate_grid_sd",
     "track",
 ]
 
@@ -164,22 +167,29 @@ def modal_table(
     return ModalTable(basis, tuple(names), cases, rates, poles, shapes, k_all, c_all)
 
 
+def channel_locations(structure: Structure, channels: tuple[Channel, ...]) -> tuple:
+    """Where each channel reads the structure: its reduced DOF (a mid-span channel; −1 for
+    a bearing) and its bearing spring (a bearing channel; −1 for a mid-span one)."""
+    labels = list(structure.bearing_labels)
+    dof, spring = [], []
+    for ch in channels:
+        if ch.variable in ("bearing_force", "bearing_deformation"):
+            dof.append(-1)
+            spring.append(labels.index(str(ch.index)))
+            continue
+        vertical = "vertical" in ch.variable
+        dofs = structure.midspan_vertical_dof if vertical else structure.midspan_lateral_dof
+        dof.append(int(dofs[int(ch.index) - 1]))
+        spring.append(-1)
+    return np.asarray(dof, dtype=np.int64), np.asarray(spring, dtype=np.int64)
+
+
 def _channel_rows(basis: ModalBasis, channels: tuple[Channel, ...]) -> tuple[NDArray, NDArray]:
     """Basis rows (n_ch, m) of every channel's displacement (a bearing: its relative
     displacement) and the spring index of bearing channels (−1 otherwise)."""
-    st = basis.structure
-    labels = list(st.bearing_labels)
-    rows, spring = [], []
-    for ch in channels:
-        if ch.variable in ("bearing_force", "bearing_deformation"):
-            s = labels.index(str(ch.index))
-            rows.append(basis.bearing[s])
-            spring.append(s)
-            continue
-        dofs = st.midspan_vertical_dof if "vertical" in ch.variable else st.midspan_lateral_dof
-        rows.append(basis.basis[dofs[int(ch.index) - 1]])
-        spring.append(-1)
-    return np.asarray(rows), np.asarray(spring)
+    dof, spring = channel_locations(basis.structure, channels)
+    rows = np.where((spring >= 0)[:, None], basis.bearing[np.maximum(spring, 0)], basis.basis[dof])
+    return rows.reshape(len(channels), basis.n_basis), spring
 
 
 def channel_shapes(table: ModalTable, channels: tuple[Channel, ...]) -> NDArray:
@@ -202,3 +212,17 @@ def channel_shapes(table: ModalTable, channels: tuple[Channel, ...]) -> NDArray:
             c = table.spring_damping[:, :, s][..., None]
             out[..., i] = u[..., i] * (k + c * lam[..., 0])
     return out
+
+
+def rate_grid_sd(p: NDArray, rate_axes: tuple[int, ...]) -> NDArray:
+    """The rate grid's own error of predictions p: a truth between grid points lies up to
+    half a step away in each rate, uniformly, so the variance is Σ Δ²/12 with Δ the change
+    over one step along each rate axis (one-sided at the grid's end). Used for the pair grid's
+    modal features (10 % steps) and for the quasi-static amplitudes, which move fast at high
+    rates (≈ 1/(1 − r)) even at 2 % steps."""
+    var = np.zeros_like(p)
+    for ax in rate_axes:
+        d = np.abs(np.diff(p, axis=ax))
+        last = np.take(d, [-1], axis=ax)
+        var = var + np.concatenate([d, last], axis=ax) ** 2 / 12.0
+    return np.sqrt(var)

@@ -69,19 +69,37 @@ def test_a_missing_file_is_one_line_and_exit_2(tmp_path):
 
 
 def test_identify_finds_the_damaged_bearing_group_and_rate(tmp_path):
-    r = CliRunner().invoke(main, ["identify", str(CASE3), "-o", str(tmp_path)])
+    """--modal-only: z damage on the loaded side, #3 (entry end) and #5 (exit end) are
+    mirror images the three channels' modes cannot tell apart (docs/identify.md); the truth
+    must be in the set, and the output says which channel would split it."""
+    r = CliRunner().invoke(main, ["identify", str(CASE3), "--modal-only", "-o", str(tmp_path)])
     assert r.exit_code == 0, r.output
     out = json.loads((tmp_path / "identification.json").read_text())
-    assert not out["intact"]
-    # z damage on the loaded side: #3 (entry end) and #5 (exit end) are mirror images the
-    # three channels cannot tell apart (docs/identify.md); the truth must be in the set
+    assert not out["intact"] and out["quasi_static"] is None
     assert 3 in out["cases"] and set(out["cases"]) <= {3, 5}
     lo, hi = out["rate_interval"]
     assert lo <= 0.8 <= hi
     assert (tmp_path / "posterior.png").stat().st_size > 10_000
+    assert not (tmp_path / "quasi_static.png").exists()
     assert "not identifiable from these channels" in r.output
     # what a missing channel costs: the damaged bearing's own deformation splits #3/#5
     assert "bearing_deformation[span1.fixed.z]" in r.output
+
+
+def test_the_weight_on_the_fixed_bearing_tells_the_entry_end_from_the_exit_end(tmp_path):
+    """The same record with its quasi-static feature: the fixed bearing's x force under the
+    train (the girder end's rotation restrained below the axis) falls to 0.85 of the intact
+    bridge's with #3 at 80 % and not with #5, so the verdict is #3 alone."""
+    r = CliRunner().invoke(main, ["identify", str(CASE3), "-o", str(tmp_path)])
+    assert r.exit_code == 0, r.output
+    out = json.loads((tmp_path / "identification.json").read_text())
+    assert out["cases"] == [3]
+    lo, hi = out["rate_interval"]
+    assert lo <= 0.8 <= hi
+    assert out["quasi_static"]["channels"] == ["bearing_force[span1.fixed.x]"]
+    assert out["quasi_static"]["amplitude"][0] == pytest.approx(0.85, abs=0.02)
+    assert (tmp_path / "quasi_static.png").stat().st_size > 10_000
+    assert "Quasi-static features" in r.output
 
 
 def test_design_prints_the_map_of_a_sensor_set():
@@ -95,3 +113,43 @@ def test_design_prints_the_map_of_a_sensor_set():
 def test_design_refuses_an_unknown_bearing():
     r = CliRunner().invoke(main, ["identify", "--design", "--channels", "bearing_force[nope]"])
     assert r.exit_code == 2 and "bearing 'nope' unknown" in r.output
+
+
+def test_a_channel_of_nan_is_not_measured_and_the_train_is_read(tmp_path):
+    """Variables of one file share the bearing dim: a force at one bearing and deformations
+    at others fill each other's gaps with NaN, which are not channels."""
+    t = np.arange(0.0, 3.0, 1e-3)
+    y = np.exp(-t) * np.sin(2 * np.pi * 5.2 * t)
+    force = np.vstack([y, np.full_like(t, np.nan)])
+    deform = np.vstack([np.full_like(t, np.nan), 1e-6 * y])
+    ds = xr.Dataset(
+        {
+            "bearing_force": (("bearing", "time"), force),
+            "bearing_deformation": (("bearing", "time"), deform),
+        },
+        coords={"time": t, "bearing": ["span1.fixed.x", "span1.fixed.z"]},
+        attrs={"train_exit_time_s": 0.5, "train_n_cars": 2},
+    )
+    ds.to_netcdf(tmp_path / "m.nc", engine="h5netcdf")
+    m = read_measurement(tmp_path / "m.nc")
+    assert [c.label for c in m.channels] == [
+        "bearing_force[span1.fixed.x]",
+        "bearing_deformation[span1.fixed.z]",
+    ]
+    assert m.n_cars == 2
+    ds.attrs["train_n_cars"] = 0
+    ds.to_netcdf(tmp_path / "bad.nc", engine="h5netcdf")
+    with pytest.raises(InputError, match="train_n_cars = 0; allowed: an integer ≥ 1"):
+        read_measurement(tmp_path / "bad.nc")
+
+
+def test_displacements_beside_accelerometers_stay_out_of_the_modal_analysis():
+    from railbridge.identify.api import modal_channels
+
+    m = read_measurement(DATA / "blind" / "m00.nc")
+    kinds = {c.kind for c in m.channels}
+    assert kinds == {"acceleration", "force", "displacement"}
+    modal = modal_channels(m)
+    assert {c.kind for c in modal.channels} == {"acceleration", "force"}
+    only = m.select(tuple(c.label for c in m.channels if c.kind == "displacement"))
+    assert modal_channels(only).channels  # alone, they are what there is

@@ -122,6 +122,21 @@ def test_bearing_forces_are_reported_per_restrained_direction(tiny):
     assert float(ds.bearing_force.sel(bearing="span1.fixed.z").min()) < -100e3
 
 
+def test_bearing_deformations_are_reported_and_carry_the_springs_forces(tiny):
+    """bearing_deformation d = girder − pier per spring (what a displacement transducer across
+    the bearing reads, for the identification's quasi-static features): at the largest
+    compression d is at its extremum, ḋ = 0, so the force there is k d."""
+    sc, ds = tiny
+    d = ds.bearing_deformation.sel(bearing="span1.fixed.z")
+    assert d.dims == ("time",) and ds.bearing_deformation.attrs["units"] == "m"
+    i = int(np.argmin(d.values))
+    k = build_structure(sc).full.bearings.springs.stiffness_N_per_m
+    s = list(ds.bearing.values).index("span1.fixed.z")
+    f = float(ds.bearing_force.sel(bearing="span1.fixed.z")[i])
+    # the damping force c ḋ vanishes at the extremum up to one output step
+    assert f == pytest.approx(k[s] * float(d[i]), rel=1e-2)
+
+
 def test_bearing_forces_balance_the_wheel_loads_on_the_girder(tiny):
     """Impulse balance of the girder: the vertical bearing forces carry the wheel loads.
 

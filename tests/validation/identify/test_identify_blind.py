@@ -1,6 +1,7 @@
 """The blind test of issue 17: 17 coupled runs of the default bridge (intact, and every case
 #1-#8 at 40 % and 80 %), one car at 350 km/h, track seeds and sensor noise (1-5 %) that the
-identification does not know, reduced to three channels by
+identification does not know, reduced to eight channels (two mid-span accelerations, the
+fixed bearing's x force, the mid-span displacement and the four z bearing deformations) by
 docs/identify/make_measurements.py --blind (tests/data/identify/blind). The truth sits in
 truth.json, which only this test reads. docs/identify.md has the confusion table of all
 sensor sets (python docs/identify/blind_test.py tests/data/identify/blind)."""
@@ -20,6 +21,9 @@ TRUTH = json.loads((BLIND / "truth.json").read_text(encoding="utf-8"))
 VERT = "bridge_midspan_vertical_acceleration[1]"
 LAT = "bridge_midspan_lateral_acceleration[1]"
 FX = "bearing_force[span1.fixed.x]"
+Z = tuple(
+    f"bearing_deformation[span1.{b}.z]" for b in ("fixed", "x_sliding", "y_sliding", "xy_sliding")
+)
 
 
 @pytest.mark.parametrize("name", sorted(TRUTH))
@@ -29,7 +33,7 @@ def test_three_channels_find_every_case_and_rate_and_no_false_alarm(table, name)
     true rate in its 90 % interval."""
     true = TRUTH[name]
     m = read_measurement(BLIND / f"{name}.nc")
-    assert m.noise_sd.size == 3 and all(s != s for s in m.noise_sd)  # noise not stated
+    assert m.noise_sd.size == 8 and all(s != s for s in m.noise_sd)  # noise not stated
     v = identify(m.select((VERT, LAT, FX)), table.basis.scenario, table=table).verdict
     if true["case"] == 0:
         assert v.intact
@@ -43,3 +47,22 @@ def test_three_channels_find_every_case_and_rate_and_no_false_alarm(table, name)
 def test_fewer_channels_raise_no_false_alarm(table, labels):
     m = read_measurement(BLIND / "m00.nc").select(labels)
     assert identify(m, table.basis.scenario, table=table).verdict.intact
+
+
+@pytest.mark.parametrize(
+    "name", sorted(n for n, t in TRUTH.items() if t["case"] in (0, 3, 5, 7, 8))
+)
+def test_z_bearing_deformations_name_the_damaged_bearing(table, name):
+    """With the four z bearing deformations beside the three channels, the quasi-static
+    features tell every vertical bearing from the others: z damage at 40 % and 80 % is
+    reported as the one true case with the rate in its interval, and the intact bridge
+    as intact (the modes alone give #3 or #5, #7 or #8)."""
+    true = TRUTH[name]
+    m = read_measurement(BLIND / f"{name}.nc").select((VERT, LAT, FX, *Z))
+    v = identify(m, table.basis.scenario, table=table).verdict
+    if true["case"] == 0:
+        assert v.intact
+        return
+    assert v.cases == (true["case"],)
+    lo, hi = v.rate_interval
+    assert lo <= true["rate"] <= hi

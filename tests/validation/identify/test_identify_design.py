@@ -25,7 +25,11 @@ def _map(table, channels, noise=0.05):
 def test_mid_span_channels_cannot_see_x_damage_and_confuse_mirror_pairs(table):
     m = _map(table, MID)
     assert not m.detected[0].any() and not m.detected[5].any()  # #1, #6: x damage
-    assert m.identifiable(2, 0.8)  # the sway mode 4.98 → 3.26 Hz
+    assert m.detected[1, 1:].all()  # y damage from 40 %: the sway mode 4.98 → 3.26 Hz
+    # … but #2 (fixed) and #4 (x-sliding) are the y bearings at the two ends: mirror
+    # images, which only the sway mode's weak vertical component would split, and a
+    # component below VISIBLE of the channel is the noise's in ERA
+    assert 4 in m.confused[1][3] and 2 in m.confused[3][3]
     assert 5 in m.confused[2][3] and 3 in m.confused[4][3]  # #3 ≈ #5 at 80 %
 
 
@@ -53,3 +57,50 @@ def test_more_noise_never_separates_more(table):
     for ci in range(len(table.cases)):
         for k in range(len(quiet.rates)):
             assert set(quiet.confused[ci][k]) <= set(loud.confused[ci][k])
+
+
+def _qs_map(table, channels, noise=0.05):
+    """The map with the quasi-static part of a one-car passage at 350 km/h."""
+    from railbridge.identify.quasistatic import (
+        design_map,
+        passage_of,
+        quasi_static_channels,
+        quasi_static_model,
+    )
+
+    shapes = channel_shapes(table, channels)
+    rows = quasi_static_channels(channels)
+    model = quasi_static_model(table.basis, tuple(channels[i] for i in rows))
+    qmap = design_map(
+        model, passage_of(table.basis.scenario, 0.0, None, 1), table.spring_stiffness, noise
+    )
+    return identifiability(
+        table, shapes, weights=equal_noise_weights(shapes), noise_ratio=noise, quasi_static=qmap
+    )
+
+
+def test_the_weight_on_the_loaded_side_bearings_tells_the_ends_apart(table):
+    """With their deformations under the train's weight, z damage at either loaded-side
+    bearing is identified from 40 % on (the modes alone confuse #3 and #5 at every rate),
+    and the far-side pair #7/#8 still needs its own sensors."""
+    loaded = tuple(Channel("bearing_deformation", f"span1.{b}.z") for b in ("fixed", "x_sliding"))
+    m = _qs_map(table, (*MID, FX, *loaded))
+    for case in (3, 5):
+        for rate in (0.4, 0.6, 0.8):
+            assert m.identifiable(case, rate)
+    assert 8 in m.confused[6][3]  # #7 ≈ #8 at 80 %
+    far = tuple(Channel("bearing_deformation", f"span1.{b}.z") for b in ("y_sliding", "xy_sliding"))
+    m4 = _qs_map(table, (*MID, FX, *loaded, *far))
+    assert m4.identifiable(7, 0.4) and m4.identifiable(8, 0.4)
+
+
+def test_the_quasi_static_part_never_hides_what_the_modes_show(table):
+    """Adding evidence can only separate more: every (case, rate) the modal map identifies
+    stays identified with the quasi-static part of the same channels."""
+    modal = _map(table, (*MID, FX))
+    both = _qs_map(table, (*MID, FX))
+    for case in modal.cases:
+        for rate in modal.rates:
+            if modal.identifiable(case, rate):
+                assert both.identifiable(case, rate)
+    assert both.detected[modal.detected].all()

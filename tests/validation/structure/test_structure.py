@@ -14,23 +14,6 @@ from railbridge.fem.parts import NodeKind
 from railbridge.params import default_scenario, scenario_from_dict
 from railbridge.structure.model import build_structure, structure_modes
 
-SIMPLE_BEAM = {
-    "track": {"model": "none"},
-    "bridge": {
-        "piers": "rigid",
-        "girder_length_m": 31.5,
-        "span_length_m": 31.5,
-        "centroid_to_bearing_m": 0.0,
-        "damping_ratio": 0.0,
-    },
-    "bearings": {
-        "longitudinal_stiffness_N_per_m": 1e14,
-        "lateral_stiffness_N_per_m": 1e14,
-        "vertical_stiffness_N_per_m": 1e14,
-        "law": "linear",
-    },
-}
-
 
 @pytest.fixture(scope="module")
 def default_structure():
@@ -38,9 +21,8 @@ def default_structure():
 
 
 @pytest.fixture(scope="module")
-def simple_beam():
-    sc = scenario_from_dict(SIMPLE_BEAM)
-    return sc, build_structure(sc)
+def simple_beam(simple_beam_scenario):
+    return simple_beam_scenario, build_structure(simple_beam_scenario)
 
 
 def test_simple_beam_static_midspan_deflection(simple_beam):

@@ -1,0 +1,329 @@
+r"""Influence lines of the measured channels, for any bearing damage: the forward model of
+the quasi-static features (:mod:`railbridge.identify.quasistatic`).
+
+While the train is on the bridge, each displacement or force channel c carries the static
+response to the axle loads at their current positions, plus the dynamic response and the
+wheel-force variations of the track irregularity. Low-passed well below the lowest
+structural mode (:data:`LOWPASS_HZ`), what is left is mostly the static part,
+
+.. math:: y_c(t) = -\sum_a \sum_{w=L,R} P_{aw}\, α(x_a)\, \big(R_{w}(x_a)\, K^{-1} r_c^T\big),
+          \qquad x_a(t) = x_\text{end} + L_\text{train} + o_a + v\,(t - t_\text{exit}),
+
+with P the static wheel loads, α the FE blend weight (:func:`railbridge.solver.reduced_track.
+blend_weight`), R_w(x) the contact row of wheel w on its rail
+(:class:`railbridge.solver.track_lines.TrackGeometry`) and r_c the channel's row over the
+structure's DOFs (mid-span DOF, bearing relative displacement d = girder − pier, or k_s d for
+a bearing force). By reciprocity K⁻¹r_cᵀ is one solve per channel (Maxwell–Betti; the
+influence line of c is the contact-row reading of it). A damage changes only the bearing
+springs, K(d) = K₀ + Bᵀ Δ B, and Woodbury's identity gives every damaged structure from the
+intact factorisation,
+
+.. math:: K(d)^{-1} = K_0^{-1} - S\,(I + Δ G)^{-1} Δ\, S^T, \qquad S = K_0^{-1} B^T,\; G = B S,
+
+so a hypothesis costs an n_springs × n_springs solve (Hager 1989, SIAM Rev. 31:221).
+
+**Inertia.** Below the cut-off the bridge is not quite static ((f/f₁)² is 9 % at the cut-off
+against the first vertical mode), so the prediction keeps the first inertia term of
+(K − ω²M)⁻¹ ≈ K⁻¹ + ω²K⁻¹MK⁻¹: u ≈ K⁻¹F − K⁻¹MK⁻¹F̈. With Woodbury for both inverses its
+damaged form needs the lines of K₀⁻¹MW (W = K₀⁻¹Rᵀ) and T = K₀⁻¹MS, and SᵀMW, SᵀMS
+(:func:`bearing_terms`). Damping's first-order term, odd about the load's peak, is left out.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+import scipy.sparse.linalg as spla
+from numpy.typing import NDArray
+
+from railbridge.bridge.girder import span_geometry
+from railbridge.identify.forward import ModalBasis
+from railbridge.identify.table import Channel, channel_locations
+from railbridge.indices.filters import lowpass
+from railbridge.params.scenario import Scenario, TrackModel
+from railbridge.solver.reduced_track import blend_weight
+from railbridge.solver.track_lines import track_geometry
+from railbridge.structure.model import Structure
+from railbridge.vehicle import moving_forces_from_train, train_from_config
+from railbridge.vehicle.catalog import resolve_vehicle, vehicle_kind
+
+__all__ = [
+    "LOWPASS_HZ",
+    "STATION_STEP_M",
+    "Components",
+    "Passage",
+    "QuasiStaticModel",
+    "bearing_terms",
+    "components",
+    "correction",
+    "force_factor",
+    "force_scale",
+    "passage_of",
+    "quasi_static_model",
+    "second_derivative",
+    "signals",
+    "structure_model",
+    "subset",
+    "train_signals",
+]
+
+#: Low-pass cut-off: 0.4 × the lowest family (longitudinal 1, 3.92 Hz on the default bridge).
+#: A 4th-order Butterworth run forwards and backwards passes 5.2 Hz (vertical 1) at 1e-3 of its
+#: amplitude; a one-car passage at 350 km/h over 32.6 m (0.6 s) keeps most of its weight
+#: signal below it.
+LOWPASS_HZ = 1.6
+#: Influence lines are tabulated at this spacing and interpolated linearly (the rail's
+#: elements are 0.6 m; the low-pass smooths what is left).
+STATION_STEP_M = 0.1
+
+
+@dataclass(frozen=True)
+class Passage:
+    """What the record says of the train: axle offsets (≤ 0 behind the leading axle), static
+    axle loads, speed and the time its last axle left the bridge end."""
+
+    axle_offsets_m: NDArray
+    axle_loads_N: NDArray
+    speed_m_per_s: float
+    exit_time_s: float
+    bridge_end_m: float
+
+    def axle_positions(self, time_s: NDArray) -> NDArray:
+        """x (n_axles, n_t) of every axle at ``time_s`` (module docstring)."""
+        length = -float(np.min(self.axle_offsets_m))
+        lead = self.bridge_end_m + length + self.speed_m_per_s * (time_s - self.exit_time_s)
+        return lead[None, :] + self.axle_offsets_m[:, None]
+
+    def window(self, time_s: NDArray, bridge_start_m: float) -> NDArray:
+        """The samples from one filter period before the first axle enters the bridge to one
+        after the last leaves (the passage's weight signal, with the filter's spread)."""
+        length = -float(np.min(self.axle_offsets_m))
+        span = self.bridge_end_m - bridge_start_m
+        enter = self.exit_time_s - (span + length) / self.speed_m_per_s
+        pad = 1.0 / LOWPASS_HZ
+        return (time_s >= enter - pad) & (time_s <= self.exit_time_s + pad)
+
+
+def passage_of(
+    scenario: Scenario, exit_time_s: float, speed_km_per_h: float | None, n_cars: int | None
+) -> Passage:
+    """The passage of ``scenario``'s train (``n_cars`` and speed replaced where measured)."""
+    cfg = scenario.train
+    if n_cars is not None:
+        cfg = cfg.model_copy(update={"n_cars": int(n_cars)})
+    if speed_km_per_h is not None:
+        cfg = cfg.model_copy(update={"speed_km_per_h": float(speed_km_per_h)})
+    if vehicle_kind(cfg.vehicle) == "moving_force":
+        mf = resolve_vehicle(cfg.vehicle)
+    else:
+        mf = moving_forces_from_train(train_from_config(cfg))
+    geo = span_geometry(scenario.bridge)
+    return Passage(
+        axle_offsets_m=np.asarray(mf.axle_offsets_m, float),
+        axle_loads_N=np.asarray(mf.axle_loads_N, float),
+        speed_m_per_s=cfg.speed_km_per_h / 3.6,
+        exit_time_s=float(exit_time_s),
+        bridge_end_m=float(np.max(geo.girder_end_m)),
+    )
+
+
+@dataclass(frozen=True)
+class QuasiStaticModel:
+    """The intact structure's influence lines and the bearings' correction terms.
+
+    On the station grid ``x_m`` (n_x,), for a downward unit load on the left and the right
+    rail (axis 1: 0 left, 1 right): ``lines`` (n_x, 2, n_ch) the channels' intact influence
+    lines (displacement rows; a bearing force channel is its spring's deformation, scaled by
+    k_s at prediction); ``bearing_lines`` (n_x, 2, n_s) those of Sᵀ (the bearing
+    deformations, intact); ``compliance`` G (n_s, n_s); ``rs`` (n_ch, n_s) R S; the intact
+    spring stiffness k₀, the spring index of force channels (−1 else); and the terms of the
+    inertia correction (module docstring): the lines of K₀⁻¹MW and K₀⁻¹MS, SᵀMW, SᵀMS.
+    """
+
+    channels: tuple[Channel, ...]
+    x_m: NDArray
+    lines: NDArray
+    bearing_lines: NDArray
+    compliance: NDArray
+    rs: NDArray
+    spring_stiffness_N_per_m: NDArray
+    force_spring: NDArray
+    bridge_start_m: float
+    spring: NDArray  # the spring of each bearing channel (−1: a mid-span one)
+    spring_labels: tuple[str, ...]
+    inertia_lines: NDArray  # (n_x, 2, n_ch) lines of K₀⁻¹ M W
+    inertia_bearing_lines: NDArray  # (n_x, 2, n_s) lines of T = K₀⁻¹ M S
+    smw: NDArray  # Sᵀ M W (n_s, n_ch)
+    sms: NDArray  # Sᵀ M S (n_s, n_s)
+
+
+def _channel_row_matrix(structure: Structure, channels: tuple[Channel, ...]) -> tuple:
+    """Dense rows (n_ch, n) of the channels' displacements and their springs (−1 for a
+    mid-span channel)."""
+    dof, spring = channel_locations(structure, channels)
+    b = structure.bearing_relative
+    rows = np.zeros((len(channels), structure.n_dofs))
+    for i, (d, s) in enumerate(zip(dof, spring, strict=True)):
+        if s >= 0:
+            rows[i] = b[[s]].toarray()[0]
+        else:
+            rows[i, d] = 1.0
+    return rows, spring
+
+
+def quasi_static_model(basis: ModalBasis, channels: tuple[Channel, ...]) -> QuasiStaticModel:
+    """The model of the identification's intact structure (:func:`structure_model`)."""
+    return structure_model(basis.structure, basis.scenario, channels)
+
+
+def structure_model(
+    structure: Structure, scenario: Scenario, channels: tuple[Channel, ...]
+) -> QuasiStaticModel:
+    """Factor ``structure``'s K once and tabulate the influence lines (module docstring);
+    its bearing springs, as built, are the reference k₀ of the Woodbury correction."""
+    rows, spring = _channel_row_matrix(structure, channels)
+    b = structure.bearing_relative.toarray()
+    lu = spla.splu(structure.stiffness.tocsc())
+    w = lu.solve(np.ascontiguousarray(rows.T)) if rows.size else np.zeros((structure.n_dofs, 0))
+    s = lu.solve(np.ascontiguousarray(b.T))  # S = K₀⁻¹ Bᵀ (n, n_s)
+    geo = track_geometry(structure, scenario.track.rail)
+    x = np.arange(geo.x_range[0], geo.x_range[1] + 1e-9, STATION_STEP_M)
+    contact = geo.rows(x, weight=_blend(scenario, structure, x))
+
+    def lines_of(cols: NDArray) -> NDArray:
+        out = np.empty((x.size, 2, cols.shape[1]))
+        for j in range(cols.shape[1]):
+            vertical, _ = contact.gather(np.ascontiguousarray(cols[:, j]))
+            out[:, :, j] = -vertical  # a downward unit load does work −w
+        return out
+
+    mw, ms = structure.mass @ w, structure.mass @ s
+    spans = span_geometry(scenario.bridge)
+    return QuasiStaticModel(
+        channels=tuple(channels),
+        x_m=x,
+        lines=lines_of(w),
+        bearing_lines=lines_of(s),
+        compliance=b @ s,
+        rs=rows @ s,
+        spring_stiffness_N_per_m=np.asarray(
+            structure.full.bearings.springs.stiffness_N_per_m, float
+        ).copy(),
+        force_spring=np.where([ch.kind == "force" for ch in channels], spring, -1).astype(int),
+        bridge_start_m=float(np.min(spans.girder_start_m)),
+        spring=spring,
+        spring_labels=tuple(structure.bearing_labels),
+        inertia_lines=lines_of(lu.solve(np.ascontiguousarray(mw))),
+        inertia_bearing_lines=lines_of(lu.solve(np.ascontiguousarray(ms))),
+        smw=s.T @ mw,
+        sms=s.T @ ms,
+    )
+
+
+def _blend(scenario: Scenario, structure: Structure, x: NDArray) -> NDArray:
+    """The FE rails' share α(x) of a wheel's load (1 on the bridge; the reduced track
+    carries the rest on the approaches)."""
+    if scenario.track.model is TrackModel.NONE:
+        return np.ones_like(x)
+    lo, hi = structure.full.wheel_range_m
+    return blend_weight(x, lo, hi, scenario.track.fe_blend_length_m)
+
+
+def train_signals(
+    model: QuasiStaticModel, lines: NDArray, passage: Passage, time_s: NDArray
+) -> NDArray:
+    """Σ_axles P_a/2 (line_L + line_R)(x_a(t)), low-passed: (n_lines, n_t)."""
+    x = passage.axle_positions(time_s)
+    both = lines.sum(axis=1)  # (n_x, n_lines): half the axle load on each rail
+    out = np.zeros((both.shape[1], time_s.size))
+    for load, xa in zip(passage.axle_loads_N, x, strict=True):
+        on = np.column_stack(
+            [
+                np.interp(xa, model.x_m, both[:, j], left=0.0, right=0.0)
+                for j in range(both.shape[1])
+            ]
+        )
+        out += 0.5 * load * on.T
+    dt = float(np.median(np.diff(time_s)))
+    return lowpass(out, dt, LOWPASS_HZ)
+
+
+def force_scale(model: QuasiStaticModel) -> NDArray:
+    """k₀ of a force channel's spring, 1 for the others (template units)."""
+    k0 = model.spring_stiffness_N_per_m
+    return np.where(model.force_spring >= 0, k0[np.maximum(model.force_spring, 0)], 1.0)
+
+
+def second_derivative(y: NDArray, dt: float) -> NDArray:
+    """d²y/dt² of low-passed signals (central differences)."""
+    return np.gradient(np.gradient(y, dt, axis=-1), dt, axis=-1)
+
+
+@dataclass(frozen=True)
+class Components:
+    """The low-passed time series a prediction combines (displacement units)."""
+
+    base: NDArray  # Y0 − D²Yw2 (n_ch, n_t): the intact bridge
+    term1: NDArray  # −YS + D²YT (n_s, n_t)
+    term2: NDArray  # D²YS (n_s, n_t)
+
+
+def components(model: QuasiStaticModel, passage: Passage, time_s: NDArray) -> Components:
+    dt = float(np.median(np.diff(time_s)))
+    y0 = train_signals(model, model.lines, passage, time_s)
+    ys = train_signals(model, model.bearing_lines, passage, time_s)
+    yw2 = train_signals(model, model.inertia_lines, passage, time_s)
+    yt = train_signals(model, model.inertia_bearing_lines, passage, time_s)
+    d2 = second_derivative
+    return Components(y0 - d2(yw2, dt), -ys + d2(yt, dt), d2(ys, dt))
+
+
+def bearing_terms(model: QuasiStaticModel, k: NDArray) -> tuple[NDArray, NDArray]:
+    """B₁ = M_d RSᵀ and E = M_d (SᵀMW − SᵀMS B₁), (…, n_s, n_ch), of springs k (…, n_s)."""
+    md = correction(model, k)
+    b1 = md @ model.rs.T
+    return b1, md @ (model.smw - model.sms @ b1)
+
+
+def correction(model: QuasiStaticModel, k: NDArray) -> NDArray:
+    """M_d = (I + Δ G)⁻¹ Δ for spring stiffness k (…, n_s): (…, n_s, n_s)."""
+    delta = np.asarray(k, float) - model.spring_stiffness_N_per_m
+    n = delta.shape[-1]
+    a = np.eye(n) + delta[..., :, None] * model.compliance
+    return np.linalg.solve(a, delta[..., :, None] * np.eye(n))
+
+
+def force_factor(model: QuasiStaticModel, k: NDArray) -> NDArray:
+    """k_s(h)/k_s⁰ of each force channel's spring, 1 for the others: (…, n_ch)."""
+    spring = model.force_spring
+    ratio = k[..., np.maximum(spring, 0)] / model.spring_stiffness_N_per_m[np.maximum(spring, 0)]
+    return np.where(spring >= 0, ratio, 1.0)
+
+
+def signals(
+    model: QuasiStaticModel, passage: Passage, time_s: NDArray, k: NDArray | None = None
+) -> NDArray:
+    """Low-passed quasi-static response (n_ch, n_t) of every channel to the passage, with
+    bearing springs ``k`` (n_s,) (default: the model's own), in the channels' units."""
+    time_s = np.asarray(time_s, float)
+    comp = components(model, passage, time_s)
+    k = model.spring_stiffness_N_per_m if k is None else np.asarray(k, float)
+    b1, e = bearing_terms(model, k)
+    y = comp.base + b1.T @ comp.term1 + e.T @ comp.term2
+    return y * (force_scale(model) * force_factor(model, k))[:, None]
+
+
+def subset(model: QuasiStaticModel, index: NDArray) -> QuasiStaticModel:
+    """The model of some of its channels (their lines are independent)."""
+    idx = np.asarray(index, dtype=np.int64)
+    return replace(
+        model,
+        channels=tuple(model.channels[i] for i in idx),
+        lines=model.lines[:, :, idx],
+        rs=model.rs[idx],
+        force_spring=model.force_spring[idx],
+        spring=model.spring[idx],
+        inertia_lines=model.inertia_lines[:, :, idx],
+        smw=model.smw[:, idx],
+    )
