@@ -38,14 +38,12 @@ SENSOR_SETS = {
     "the three + loaded-side z bearing deformations": (VERT, LAT, FX, *LOADED_Z),
     "the three + all four z bearing deformations": (VERT, LAT, FX, *LOADED_Z, *FAR_Z),
 }
-#: The blind passages' train (the measurements say so in train_n_cars).
-N_CARS = 1
 
 
-def design_map(labels: tuple[str, ...]):
+def design_map(labels: tuple[str, ...], n_cars: int = 1):
     """The sensor set's identifiability map, made without any measurement (the modal part
     with equal signal-to-noise on every channel, the quasi-static part for the blind
-    passages' one-car train at 5 % noise)."""
+    passages' train, as their train_n_cars says, at 5 % noise)."""
     scenario = default_scenario()
     table = hypothesis_table(scenario, None)
     chans = design_channels(list(labels))
@@ -54,7 +52,7 @@ def design_map(labels: tuple[str, ...]):
     qmap = None
     if rows.size:
         model = quasi_static_model(table.basis, tuple(chans[i] for i in rows))
-        passage = passage_of(table.basis.scenario, 0.0, None, N_CARS)
+        passage = passage_of(table.basis.scenario, 0.0, None, n_cars)
         qmap = qs_design_map(model, passage, table.spring_stiffness, 0.05)
     return identifiability(table, shapes, weights=equal_noise_weights(shapes), quasi_static=qmap)
 
@@ -78,7 +76,8 @@ def score(folder: Path, labels: tuple[str, ...]) -> list[dict]:
     detected*, a verdict of intact is what it promised (counted apart, not as a success)."""
     truth = json.loads((folder / "truth.json").read_text(encoding="utf-8"))
     scenario = default_scenario()
-    dmap = design_map(labels)
+    n_cars = read_measurement(folder / f"{min(truth)}.nc").n_cars or scenario.train.n_cars
+    dmap = design_map(labels, n_cars)
     rows = []
     for name, true in sorted(truth.items()):
         m = read_measurement(folder / f"{name}.nc").select(labels)

@@ -13,6 +13,7 @@ only the scoring reads.
 
     python docs/identify/make_measurements.py RESULT.nc OUT.nc --noise 0.02 --seed 5
     python docs/identify/make_measurements.py --blind OUT_DIR      # every case at 40/80 %
+    python docs/identify/make_measurements.py --blind OUT_DIR --n-cars 8   # 7 cells, 8 cars
 """
 
 from __future__ import annotations
@@ -97,18 +98,26 @@ def measurement_from_result(
     return out
 
 
-def _blind(out_dir: Path) -> None:
+#: The 8-car blind set (the default train): a few cases the one-car set's map and blind test
+#: found hard or easy, on seeds 9100xx.
+TRAIN8_CELLS = ((0, 0.0), (3, 0.8), (5, 0.4), (7, 0.8), (8, 0.4), (2, 0.8), (1, 0.4))
+
+
+def _blind(out_dir: Path, n_cars: int = 1) -> None:
     out_dir.mkdir(parents=True, exist_ok=True)
     truth = {}
-    cells = [(0, 0.0), *sorted(BLIND_SEEDS)]
+    cells = [(0, 0.0), *sorted(BLIND_SEEDS)] if n_cars == 1 else list(TRAIN8_CELLS)
     for k, (case, rate) in enumerate(cells):
-        seed = BLIND_SEEDS.get((case, rate), 900_001)
+        if n_cars == 1:
+            seed = BLIND_SEEDS.get((case, rate), 900_001)
+        else:
+            seed = 910_000 + 10 * case + int(10 * rate) + 1
         name = f"m{k:02d}"
         toml = out_dir / f"{name}.toml"
         damage = f"[[damage]]\ncase = {case}\nrate = {rate}\n" if case else ""
         toml.write_text(
             f"schema_version = 1\n[run]\nseed = {seed}\nrun_out_time_s = {RUN_OUT_S}\n"
-            f"[train]\nn_cars = 1\n{damage}",
+            f"[train]\nn_cars = {n_cars}\n{damage}",
             encoding="utf-8",
         )
         result = out_dir / f"{name}_run.nc"
@@ -116,9 +125,10 @@ def _blind(out_dir: Path) -> None:
             subprocess.run(
                 ["railbridge", "run", str(toml), "-o", str(result), "--quiet"], check=True
             )
-        level = float(np.random.default_rng(2000 + k).uniform(0.01, 0.05))
+        stream = k if n_cars == 1 else 100 + k  # other noise draws for the 8-car set
+        level = float(np.random.default_rng(2000 + stream).uniform(0.01, 0.05))
         measurement_from_result(
-            result, out_dir / f"{name}.nc", noise=level, seed=1000 + k, state_noise=False
+            result, out_dir / f"{name}.nc", noise=level, seed=1000 + stream, state_noise=False
         )
         truth[name] = {"case": case, "rate": rate, "seed": seed, "noise": level}
     (out_dir / "truth.json").write_text(json.dumps(truth, indent=1), encoding="utf-8")
@@ -131,9 +141,12 @@ def main() -> None:
     ap.add_argument("--noise", type=float, default=0.02)
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--blind", type=Path, help="make every blind measurement in this folder")
+    ap.add_argument(
+        "--n-cars", type=int, default=1, help="(--blind) 1: every case at 40/80 %%; 8: a few"
+    )
     a = ap.parse_args()
     if a.blind:
-        _blind(a.blind)
+        _blind(a.blind, a.n_cars)
     else:
         measurement_from_result(a.result, a.out, noise=a.noise, seed=a.seed)
 

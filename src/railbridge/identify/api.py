@@ -139,11 +139,13 @@ def identify(
     table: ModalTable | None = None,
     pairs: bool = False,
     quasi_static: bool = True,
+    pairs_table: PairTable | None = None,
 ) -> Identification:
     """Identify the bearing damage of ``scenario``'s bridge from ``measurement``; with
     ``pairs``, weigh two damaged bearings against one (:mod:`.pairs`, ≈ 1 min more);
     ``quasi_static`` False leaves out the displacement and force channels' response to the
-    train's weight (:mod:`.quasistatic`; the modal features alone)."""
+    train's weight (:mod:`.quasistatic`; the modal features alone); ``pairs_table``: a
+    pair table already built from ``table`` (default: built once per process)."""
     modal = modal_channels(measurement)
     t, y = modal.free_decay()
     weights = channel_weights(modal, y)
@@ -207,7 +209,7 @@ def identify(
         )
     two = None
     if pairs and not v.intact:
-        pt = _pairs_of(tab)
+        pt = pairs_table or _pairs_of(tab)
         extra = qs.costs_for(pt.spring_stiffness, (1, 2))[0] if used else None
         two = pair_verdict(
             post,
@@ -220,9 +222,18 @@ def identify(
     return replace(result, design=design, separating=split, pairs=two)
 
 
-@lru_cache(maxsize=2)
+_PAIRS: dict[int, tuple[ModalTable, PairTable]] = {}
+
+
 def _pairs_of(table: ModalTable) -> PairTable:
-    return pair_table(table)
+    """The pair table of ``table``, kept for the process (one table at a time; keyed by
+    identity: a table holds arrays and sparse matrices, which do not hash)."""
+    hit = _PAIRS.get(id(table))
+    if hit is None or hit[0] is not table:
+        _PAIRS.clear()
+        hit = (table, pair_table(table))
+        _PAIRS[id(table)] = hit
+    return hit[1]
 
 
 def design_channels(names: list[str]) -> tuple[Channel, ...]:

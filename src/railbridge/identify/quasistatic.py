@@ -88,14 +88,14 @@ class QuasiStaticUncertainty:
     """What the static prediction does not know.
 
     ``model_rel`` ε: relative error of a channel's amplitude a_c about p_c over track
-    samples (coupled runs, ``docs/identify/quasi_static_spread.py``, one car at 350 km/h:
-    RMS 0.3-1.2 % on the mid-span and the loaded bearings, at most 2.3 %); twice the largest
-    RMS. ``light_model_rel``: the same for a bearing that carries less than ``light_share``
-    of the most loaded bearing's deformation in its direction (the far-side bearings of an
-    eccentric track carry 1/15: their reaction is the small difference the left-right wheel
-    load variations of the irregularity move most, RMS 2.9-6.3 %, up to 15 % next to a
-    damaged bearing); twice the largest RMS. ``scale_sd`` σ_s: how well the train's weight
-    is known (a passenger train's load varies by ±10 %).
+    samples (coupled runs, ``docs/identify/quasi_static_spread.py``, one and eight cars at
+    350 km/h: RMS 0.3-1.2 % on the mid-span and the loaded bearings, at most 2.4 %); twice
+    the largest RMS. ``light_model_rel``: the same for a bearing that carries less than
+    ``light_share`` of the most loaded bearing's deformation in its direction (the far-side
+    bearings of an eccentric track carry 1/15: their reaction is the small difference the
+    left-right wheel load variations of the irregularity move most, RMS 2.3-6.3 %, up to
+    15 % next to a damaged bearing); twice the largest RMS. ``scale_sd`` σ_s: how well the
+    train's weight is known (a passenger train's load varies by ±10 %).
     """
 
     model_rel: float = 0.025

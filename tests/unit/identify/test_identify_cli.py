@@ -153,3 +153,18 @@ def test_displacements_beside_accelerometers_stay_out_of_the_modal_analysis():
     assert {c.kind for c in modal.channels} == {"acceleration", "force"}
     only = m.select(tuple(c.label for c in m.channels if c.kind == "displacement"))
     assert modal_channels(only).channels  # alone, they are what there is
+
+
+def test_the_pair_table_is_built_once_per_table(monkeypatch):
+    """A modal table holds arrays and sparse matrices (unhashable): the pair table is kept
+    by the table's identity, so --pairs builds it once."""
+    from railbridge.identify import api
+
+    built = []
+    monkeypatch.setattr(api, "pair_table", lambda t: built.append(t) or object())
+    monkeypatch.setattr(api, "_PAIRS", {})
+    a, b = object(), object()
+    first = api._pairs_of(a)
+    assert api._pairs_of(a) is first and len(built) == 1
+    api._pairs_of(b)
+    assert len(built) == 2

@@ -66,3 +66,34 @@ def test_z_bearing_deformations_name_the_damaged_bearing(table, name):
     assert v.cases == (true["case"],)
     lo, hi = v.rate_interval
     assert lo <= true["rate"] <= hi
+
+
+BLIND8 = BLIND.parent / "blind8"
+TRUTH8 = json.loads((BLIND8 / "truth.json").read_text(encoding="utf-8"))
+
+
+@pytest.mark.parametrize("name", sorted(TRUTH8))
+def test_the_default_eight_car_train_with_every_channel(table, name):
+    """Seven passages of the default 8-car train (seeds 9100xx, noise unknown; intact, #3
+    and #7 at 80 %, #5 and #8 at 40 %, #2 at 80 %, #1 at 40 %), all eight channels: the
+    damaged bearing is named alone with the rate in its interval, the intact bridge is
+    intact."""
+    true = TRUTH8[name]
+    m = read_measurement(BLIND8 / f"{name}.nc")
+    assert m.n_cars == 8
+    v = identify(m, table.basis.scenario, table=table).verdict
+    if true["case"] == 0:
+        assert v.intact
+        return
+    assert v.cases == (true["case"],)
+    lo, hi = v.rate_interval
+    assert lo <= true["rate"] <= hi
+
+
+def test_one_damage_with_the_weight_is_not_taken_for_two(table, pairs):
+    """--pairs with the quasi-static features (their cost on the pair grid, with its grid
+    error): #3 at 80 % with every channel stays one damage, #3 alone."""
+    m = read_measurement(BLIND / "m06.nc")
+    r = identify(m, table.basis.scenario, table=table, pairs=True, pairs_table=pairs)
+    assert r.quasi_static is not None and r.quasi_static.rejected is None
+    assert r.verdict.cases == (3,) and r.pairs is not None and r.pairs.p_two < 0.5
