@@ -10,6 +10,12 @@ identification profiles out) is taken off.
 
     python docs/identify/quasi_static_spread.py RUN_DIR            # runs what is missing
     python docs/identify/quasi_static_spread.py RUN_DIR --n-cars 8 # the 8-car train
+    python docs/identify/quasi_static_spread.py RUN_DIR --guard    # + the waveform guard
+
+With ``--guard`` it also prints the median waveform misfit (the guard of
+:func:`railbridge.identify.quasistatic.quasi_static_evidence`) of every run with 5 % noise,
+at the true passage and at wrong ones (2 or 8 cars for the run's, the exit time ±0.05 s or
++0.1 s off), for the fixed bearing's x force alone and for six channels.
 """
 
 from __future__ import annotations
@@ -24,12 +30,16 @@ import xarray as xr
 
 from railbridge.identify.forward import modal_basis, scenario_with_damage, spring_coefficients
 from railbridge.identify.quasistatic import (
+    QuasiStaticUncertainty,
     measured_features,
     passage_of,
     predicted_amplitudes,
+    quasi_static_costs,
     quasi_static_model,
+    signals,
+    waveform_misfit,
 )
-from railbridge.identify.table import Channel
+from railbridge.identify.table import Channel, modal_table, rate_grid_sd
 from railbridge.params import scenario_from_dict
 
 #: (case, rate, seed) of the runs; case 0 is the intact bridge.
@@ -79,18 +89,65 @@ def _values(ds: xr.Dataset, ch: Channel) -> np.ndarray:
     return ds[ch.variable].sel({dim: ch.index}).values
 
 
+#: Wrong passages of the guard's check: (cars, exit-time error in s); the first is the truth.
+GUARD_PASSAGES = ((None, 0.0), (2, 0.0), (8, 0.0), (None, 0.05), (None, -0.05), (None, 0.1))
+GUARD_SETS = {"x force": CHANNELS[7:8], "six channels": (CHANNELS[0], *CHANNELS[2:6], CHANNELS[7])}
+
+
+def _guard(paths: list[Path], n_cars: int) -> None:
+    """The median misfit at the least-cost hypothesis of each run, right and wrong."""
+    rng = np.random.default_rng(0)
+    table = None
+    unc = QuasiStaticUncertainty()
+    print(
+        "\n| run | set | "
+        + " | ".join(f"{c or n_cars} cars, {dt:+.2f} s" for c, dt in GUARD_PASSAGES)
+        + " |"
+    )
+    print("|" + "---|" * (2 + len(GUARD_PASSAGES)))
+    for path in paths:
+        with xr.open_dataset(path, engine="h5netcdf") as opened:
+            ds = opened.load()
+        d = tomllib.loads(ds.attrs["scenario"])
+        sc = scenario_from_dict(d)
+        if table is None:
+            table = modal_table(modal_basis(sc))
+        t = ds["time"].values
+        exit_s = float(t[-1] - d["run"]["run_out_time_s"])
+        for set_name, chans in GUARD_SETS.items():
+            model = quasi_static_model(table.basis, chans)
+            data = np.array([_values(ds, ch) for ch in chans])
+            rms = np.sqrt(np.mean(data**2, axis=1, keepdims=True))
+            data = data + 0.05 * rms * rng.standard_normal(data.shape)
+            cells = []
+            for cars, dt in GUARD_PASSAGES:
+                passage = passage_of(table.basis.scenario, exit_s + dt, None, cars or n_cars)
+                feat = measured_features(model, passage, t, data, np.full(len(chans), np.nan))
+                p = predicted_amplitudes(model, feat, table.spring_stiffness)
+                cost, s = quasi_static_costs(
+                    feat, p, unc, model_sd=rate_grid_sd(p, (1,)), model_rel=unc.channel_rel(model)
+                )
+                b = np.unravel_index(int(np.argmin(cost)), cost.shape)
+                fit = s[b] * signals(model, passage, t, table.spring_stiffness[b])
+                fit = fit[:, passage.window(t, model.bridge_start_m)]
+                cells.append(float(np.median(waveform_misfit(feat, fit))))
+            print(f"| {path.stem} | {set_name} | " + " | ".join(f"{c:.3f}" for c in cells) + " |")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("run_dir", type=Path)
     ap.add_argument("--n-cars", type=int, default=1)
+    ap.add_argument("--guard", action="store_true", help="also check the waveform guard")
     a = ap.parse_args()
     a.run_dir.mkdir(parents=True, exist_ok=True)
     model = passage_base = None
-    raw_rows, scaled_rows = [], []
+    raw_rows, scaled_rows, paths = [], [], []
     print("| case | rate | seed | s | " + " | ".join(ch.label for ch in CHANNELS) + " |")
     print("|" + "---|" * (4 + len(CHANNELS)))
     for case, rate, seed in RUNS:
         path = _run(a.run_dir, case, rate, seed, a.n_cars)
+        paths.append(path)
         with xr.open_dataset(path, engine="h5netcdf") as opened:
             ds = opened.load()
         d = tomllib.loads(ds.attrs["scenario"])
@@ -114,6 +171,8 @@ def main() -> None:
         rms = np.sqrt(np.mean(np.square(rows), axis=0))
         cells = " | ".join(f"{100 * v:.1f} %" for v in rms)
         print(f"| RMS {title} | | | | {cells} |")
+    if a.guard:
+        _guard(paths, a.n_cars)
 
 
 if __name__ == "__main__":

@@ -212,7 +212,7 @@ def test_inertia_correction_against_a_moving_force_run(basis):
 def test_a_wrong_train_is_refused_not_fitted(table):
     """The amplitudes mean nothing when the record is not the assumed passage: an 8-car
     train, or the exit time 0.1 s off, assumed for the one-car record is rejected by its
-    waveform; the true passage is not (docs/identify.md: 0.05 at most against ≥ 0.108)."""
+    waveform; the true passage is not (docs/identify.md: 0.052 at most against ≥ 0.111)."""
     from dataclasses import replace
 
     from railbridge.identify.quasistatic import quasi_static_evidence
