@@ -11,15 +11,9 @@ import json
 from pathlib import Path
 
 from railbridge.identify.api import design_channels, hypothesis_table, identify
-from railbridge.identify.design import equal_noise_weights, identifiability
+from railbridge.identify.design import sensor_map
 from railbridge.identify.measurement import read_measurement
-from railbridge.identify.quasistatic import design_map as qs_design_map
-from railbridge.identify.quasistatic import (
-    passage_of,
-    quasi_static_channels,
-    quasi_static_model,
-)
-from railbridge.identify.table import channel_shapes
+from railbridge.identify.quasistatic import passage_of
 from railbridge.params.loading import default_scenario
 
 VERT = "bridge_midspan_vertical_acceleration[1]"
@@ -44,17 +38,9 @@ def design_map(labels: tuple[str, ...], n_cars: int = 1):
     """The sensor set's identifiability map, made without any measurement (the modal part
     with equal signal-to-noise on every channel, the quasi-static part for the blind
     passages' train, as their train_n_cars says, at 5 % noise)."""
-    scenario = default_scenario()
-    table = hypothesis_table(scenario, None)
-    chans = design_channels(list(labels))
-    shapes = channel_shapes(table, chans)
-    rows = quasi_static_channels(chans)
-    qmap = None
-    if rows.size:
-        model = quasi_static_model(table.basis, tuple(chans[i] for i in rows))
-        passage = passage_of(table.basis.scenario, 0.0, None, n_cars)
-        qmap = qs_design_map(model, passage, table.spring_stiffness, 0.05)
-    return identifiability(table, shapes, weights=equal_noise_weights(shapes), quasi_static=qmap)
+    table = hypothesis_table(default_scenario(), None)
+    passage = passage_of(table.basis.scenario, 0.0, None, n_cars)
+    return sensor_map(table, design_channels(list(labels)), passage=passage)
 
 
 def expected(dmap, case: int, rate: float) -> str:

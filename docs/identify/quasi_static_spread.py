@@ -23,23 +23,23 @@ from __future__ import annotations
 import argparse
 import subprocess
 import tomllib
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 import xarray as xr
 
+from railbridge.identify.api import hypothesis_table
 from railbridge.identify.forward import modal_basis, scenario_with_damage, spring_coefficients
+from railbridge.identify.measurement import Measurement
 from railbridge.identify.quasistatic import (
-    QuasiStaticUncertainty,
     measured_features,
     passage_of,
     predicted_amplitudes,
-    quasi_static_costs,
+    quasi_static_evidence,
     quasi_static_model,
-    signals,
-    waveform_misfit,
 )
-from railbridge.identify.table import Channel, modal_table, rate_grid_sd
+from railbridge.identify.table import Channel
 from railbridge.params import scenario_from_dict
 
 #: (case, rate, seed) of the runs; case 0 is the intact bridge.
@@ -95,42 +95,32 @@ GUARD_SETS = {"x force": CHANNELS[7:8], "six channels": (CHANNELS[0], *CHANNELS[
 
 
 def _guard(paths: list[Path], n_cars: int) -> None:
-    """The median misfit at the least-cost hypothesis of each run, right and wrong."""
+    """The median misfit of the identification's own guard
+    (:func:`~railbridge.identify.quasistatic.quasi_static_evidence`) for each run with 5 %
+    noise, read as measured by the true passage and by wrong ones."""
     rng = np.random.default_rng(0)
-    table = None
-    unc = QuasiStaticUncertainty()
-    print(
-        "\n| run | set | "
-        + " | ".join(f"{c or n_cars} cars, {dt:+.2f} s" for c, dt in GUARD_PASSAGES)
-        + " |"
-    )
+    heads = " | ".join(f"{c or n_cars} cars, {dt:+.2f} s" for c, dt in GUARD_PASSAGES)
+    print(f"\n| run | set | {heads} |")
     print("|" + "---|" * (2 + len(GUARD_PASSAGES)))
     for path in paths:
         with xr.open_dataset(path, engine="h5netcdf") as opened:
             ds = opened.load()
         d = tomllib.loads(ds.attrs["scenario"])
-        sc = scenario_from_dict(d)
-        if table is None:
-            table = modal_table(modal_basis(sc))
+        table = hypothesis_table(scenario_from_dict(d), None)
         t = ds["time"].values
         exit_s = float(t[-1] - d["run"]["run_out_time_s"])
         for set_name, chans in GUARD_SETS.items():
-            model = quasi_static_model(table.basis, chans)
             data = np.array([_values(ds, ch) for ch in chans])
             rms = np.sqrt(np.mean(data**2, axis=1, keepdims=True))
             data = data + 0.05 * rms * rng.standard_normal(data.shape)
+            record = Measurement(
+                path, t, chans, data, np.full(len(chans), np.nan), exit_s, None, (), n_cars
+            )
             cells = []
             for cars, dt in GUARD_PASSAGES:
-                passage = passage_of(table.basis.scenario, exit_s + dt, None, cars or n_cars)
-                feat = measured_features(model, passage, t, data, np.full(len(chans), np.nan))
-                p = predicted_amplitudes(model, feat, table.spring_stiffness)
-                cost, s = quasi_static_costs(
-                    feat, p, unc, model_sd=rate_grid_sd(p, (1,)), model_rel=unc.channel_rel(model)
-                )
-                b = np.unravel_index(int(np.argmin(cost)), cost.shape)
-                fit = s[b] * signals(model, passage, t, table.spring_stiffness[b])
-                fit = fit[:, passage.window(t, model.bridge_start_m)]
-                cells.append(float(np.median(waveform_misfit(feat, fit))))
+                as_read = replace(record, exit_time_s=exit_s + dt, n_cars=cars or n_cars)
+                evidence = quasi_static_evidence(as_read, table)
+                cells.append(float(np.median(evidence.misfit)))
             print(f"| {path.stem} | {set_name} | " + " | ".join(f"{c:.3f}" for c in cells) + " |")
 
 

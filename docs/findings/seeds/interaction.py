@@ -17,7 +17,8 @@ from collections import defaultdict
 
 import numpy as np
 import xarray as xr
-from scipy import stats
+
+from railbridge.study.statistics import t_interval
 
 INDICATORS = {
     "max_midspan_vertical_displacement": "vert. disp.",
@@ -41,9 +42,17 @@ def _read(cases_dir: str, n_cars: int) -> dict:
 
 
 def _interval(x: np.ndarray) -> str:
-    hw = stats.t.ppf(0.975, x.size - 1) * x.std(ddof=1) / np.sqrt(x.size)
-    mark = "" if abs(x.mean()) > hw else " n.s."
-    return f"{x.mean():+.1f} [{x.mean() - hw:+.1f}, {x.mean() + hw:+.1f}]{mark}"
+    mean, hw, _ = (float(v) for v in t_interval(x))
+    mark = "" if abs(mean) > hw else " n.s."
+    return f"{mean:+.1f} [{mean - hw:+.1f}, {mean + hw:+.1f}]{mark}"
+
+
+def _changes(runs, intact, seeds, key, damages) -> dict:
+    """Per damage, the paired change in % of indicator ``key`` against the intact run of
+    each seed."""
+    return {
+        d: np.array([100 * (runs[d][s][key] / intact[s][key] - 1) for s in seeds]) for d in damages
+    }
 
 
 def _difference(runs, intact, da, db, cases) -> None:
@@ -52,9 +61,7 @@ def _difference(runs, intact, da, db, cases) -> None:
     print("| indicator | #a alone | #b alone | #a − #b |")
     print("|---|---|---|---|")
     for k, name in INDICATORS.items():
-        rel = {
-            d: np.array([100 * (runs[d][s][k] / intact[s][k] - 1) for s in seeds]) for d in (da, db)
-        }
+        rel = _changes(runs, intact, seeds, k, (da, db))
         cells = [_interval(rel[da]), _interval(rel[db]), _interval(rel[da] - rel[db])]
         print(f"| {name} | " + " | ".join(cells) + " |")
 
@@ -80,10 +87,7 @@ def main() -> None:
     print("| indicator | #a alone | #b alone | both | both − sum (interaction) |")
     print("|---|---|---|---|---|")
     for k, name in INDICATORS.items():
-        rel = {
-            d: np.array([100 * (runs[d][s][k] / intact[s][k] - 1) for s in seeds])
-            for d in (da, db, both)
-        }
+        rel = _changes(runs, intact, seeds, k, (da, db, both))
         inter = rel[both] - rel[da] - rel[db]
         cells = [_interval(rel[da]), _interval(rel[db]), _interval(rel[both]), _interval(inter)]
         print(f"| {name} | " + " | ".join(cells) + " |")

@@ -24,9 +24,8 @@ from railbridge.identify.oma import IdentifiedMode, free_decay_modes
 from railbridge.identify.pairs import PairTable, PairVerdict, pair_shapes, pair_table, pair_verdict
 from railbridge.identify.quasistatic import (
     QuasiStaticEvidence,
-    QuasiStaticMap,
     estimate_noise_sd,
-    passage_of,
+    measurement_passage,
     quasi_static_evidence,
 )
 from railbridge.identify.table import F_MAX_HZ, Channel, ModalTable, channel_shapes, modal_table
@@ -160,8 +159,9 @@ def identify(
     )
     shapes = channel_shapes(tab, modal.channels)
     qs = quasi_static_evidence(measurement, tab) if quasi_static else None
-    used = qs is not None and qs.rejected is None
-    post = posterior(tab, modes, shapes, weights=weights, extra_cost=qs.cost if used else None)
+    used = qs if qs is not None and qs.used else None  # evidence the posterior takes
+    extra = None if used is None else used.cost
+    post = posterior(tab, modes, shapes, weights=weights, extra_cost=extra)
     nu = _noise_ratio(modal, y)
     result = Identification(
         measurement,
@@ -182,10 +182,6 @@ def identify(
     strong = tuple(
         f for f, m in zip(matched, modes, strict=True) if f and m.energy_share >= SHAPE_SHARE
     )
-    qmap = None
-    if used:
-        eps = qs.uncertainty.channel_rel(qs.model)
-        qmap = QuasiStaticMap(qs.features, qs.predicted, qs.uncertainty, eps)
     design = identifiability(
         tab,
         shapes,
@@ -193,24 +189,19 @@ def identify(
         noise_ratio=nu,
         families=shown,
         shape_families=strong,
-        quasi_static=qmap,
+        quasi_static=None if used is None else used.as_map(),
     )
     v = result.verdict
     split = ()
     if len(v.cases) > 1:
-        passage = passage_of(
-            tab.basis.scenario,
-            measurement.exit_time_s,
-            measurement.speed_km_per_h,
-            measurement.n_cars,
-        )
+        passage = measurement_passage(measurement, tab.basis.scenario)
         split = tuple(
             separating_channels(tab, measurement.channels, v.cases, v.rate_map, passage=passage)
         )
     two = None
     if pairs and not v.intact:
         pt = pairs_table or _pairs_of(tab)
-        extra = qs.costs_for(pt.spring_stiffness, (1, 2))[0] if used else None
+        extra = None if used is None else used.costs_for(pt.spring_stiffness, (1, 2))[0]
         two = pair_verdict(
             post,
             pt,

@@ -16,15 +16,10 @@ _DEFAULT_DESIGN = "bridge_midspan_vertical_acceleration[1],bridge_midspan_latera
 
 def _design(scenario, channels: str, noise_ratio: float, speed: float | None) -> list[str]:
     from railbridge.identify.api import design_channels, hypothesis_table
-    from railbridge.identify.design import equal_noise_weights, identifiability
-    from railbridge.identify.quasistatic import (
-        design_map,
-        passage_of,
-        quasi_static_channels,
-        quasi_static_model,
-    )
+    from railbridge.identify.design import sensor_map
+    from railbridge.identify.quasistatic import passage_of
     from railbridge.identify.report import design_lines
-    from railbridge.identify.table import CHANNEL_VARIABLES, channel_shapes
+    from railbridge.identify.table import CHANNEL_VARIABLES
 
     chans = design_channels([c.strip() for c in channels.split(",") if c.strip()])
     for ch in chans:
@@ -40,20 +35,9 @@ def _design(scenario, channels: str, noise_ratio: float, speed: float | None) ->
             raise InputError(
                 f"--channels: bearing {ch.index!r} unknown; allowed: " + ", ".join(labels)
             )
-    shapes = channel_shapes(table, chans)
-    qs_rows = quasi_static_channels(chans)
-    qmap = None
-    if qs_rows.size:  # the weight of the scenario's train, at its speed
-        model = quasi_static_model(table.basis, tuple(chans[i] for i in qs_rows))
-        passage = passage_of(table.basis.scenario, 0.0, speed, None)
-        qmap = design_map(model, passage, table.spring_stiffness, noise_ratio)
-    design = identifiability(
-        table,
-        shapes,
-        weights=equal_noise_weights(shapes),
-        noise_ratio=noise_ratio,
-        quasi_static=qmap,
-    )
+    # the quasi-static part: the weight of the scenario's train, at its speed
+    passage = passage_of(table.basis.scenario, 0.0, speed, None)
+    design = sensor_map(table, chans, noise_ratio=noise_ratio, passage=passage)
     head = [f"Identifiability map: {', '.join(ch.label for ch in chans)}", ""]
     return head + design_lines(design)
 

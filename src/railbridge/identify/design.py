@@ -38,7 +38,6 @@ from railbridge.identify.quasistatic import (
     design_map,
     quasi_static_channels,
     quasi_static_model,
-    subset,
 )
 from railbridge.identify.table import Channel, ModalTable, channel_shapes
 
@@ -49,6 +48,7 @@ __all__ = [
     "Identifiability",
     "equal_noise_weights",
     "identifiability",
+    "sensor_map",
     "separating_channels",
 ]
 
@@ -194,6 +194,39 @@ def identifiability(
     )
 
 
+def _quasi_static_map(
+    table: ModalTable, channels: tuple[Channel, ...], passage: Passage | None, noise_ratio: float
+) -> tuple[QuasiStaticMap | None, list[int]]:
+    """The quasi-static part of a map made before any measurement (None without a passage or
+    a displacement or force channel) and the channels it covers."""
+    rows = [int(i) for i in quasi_static_channels(channels)] if passage is not None else []
+    if not rows:
+        return None, rows
+    model = quasi_static_model(table.basis, tuple(channels[i] for i in rows))
+    return design_map(model, passage, table.spring_stiffness, noise_ratio), rows
+
+
+def sensor_map(
+    table: ModalTable,
+    channels: tuple[Channel, ...],
+    *,
+    noise_ratio: float = 0.05,
+    passage: Passage | None = None,
+) -> Identifiability:
+    """The map of a sensor set before any measurement: the modal part with the same
+    signal-to-noise ratio on every channel (:func:`equal_noise_weights`), and with the
+    train's ``passage`` the quasi-static part of its displacement and force channels."""
+    shapes = channel_shapes(table, channels)
+    qmap, _ = _quasi_static_map(table, channels, passage, noise_ratio)
+    return identifiability(
+        table,
+        shapes,
+        weights=equal_noise_weights(shapes),
+        noise_ratio=noise_ratio,
+        quasi_static=qmap,
+    )
+
+
 def separating_channels(
     table: ModalTable,
     channels: tuple[Channel, ...],
@@ -223,24 +256,19 @@ def separating_channels(
     have = {ch.label for ch in channels}
     k = int(np.argmin(np.abs(np.asarray(DESIGN_RATES) - rate)))
     everything = (*channels, *(c for c in candidates if c.label not in have))
-    qs_idx = list(quasi_static_channels(everything)) if passage is not None else []
-    qs_model = None
-    if qs_idx:
-        qs_model = quasi_static_model(table.basis, tuple(everything[i] for i in qs_idx))
+    # one quasi-static map of every channel: a channel's part does not depend on the others
+    full, qs_rows = _quasi_static_map(table, everything, passage, noise_ratio)
     out = []
     for j, cand in enumerate(everything[len(channels) :], start=len(channels)):
         trial = (*channels, cand)
         shapes = channel_shapes(table, trial)
-        rows = [qs_idx.index(i) for i in (*range(len(channels)), j) if i in qs_idx]
-        qmap = None
-        if rows and qs_model is not None and passage is not None:
-            qmap = design_map(subset(qs_model, rows), passage, table.spring_stiffness, noise_ratio)
+        rows = [qs_rows.index(i) for i in (*range(len(channels)), j) if i in qs_rows]
         m = identifiability(
             table,
             shapes,
             weights=equal_noise_weights(shapes),
             noise_ratio=noise_ratio,
-            quasi_static=qmap,
+            quasi_static=full.subset(rows) if rows else None,
         )
         if all(not set(m.confused[table.cases.index(c)][k]) & set(cases) for c in cases):
             out.append(cand)

@@ -70,7 +70,7 @@ def quasi_static_figure(ident, path: Path) -> Path:
         else (f"#{ident.table.cases[ci]} at {ident.table.rates[ri]:.0%}")
     )
     t_all = ident.measurement.time_s
-    w = qs.passage.window(t_all, qs.model.bridge_start_m)
+    w = qs.passage.window(t_all)
     fitted = signals(qs.model, qs.passage, t_all, ident.table.spring_stiffness[ci, ri])[:, w]
     fitted = fitted * float(qs.scale[ci, ri])
     n = len(qs.channels)

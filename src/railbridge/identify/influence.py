@@ -31,7 +31,7 @@ damaged form needs the lines of K₀⁻¹MW (W = K₀⁻¹Rᵀ) and T = K₀⁻�
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 import scipy.sparse.linalg as spla
@@ -58,14 +58,11 @@ __all__ = [
     "components",
     "correction",
     "force_factor",
-    "force_scale",
+    "force_stiffness",
     "passage_of",
     "quasi_static_model",
-    "second_derivative",
     "signals",
     "structure_model",
-    "subset",
-    "train_signals",
 ]
 
 #: Low-pass cut-off: 0.4 × the lowest family (longitudinal 1, 3.92 Hz on the default bridge).
@@ -81,13 +78,21 @@ STATION_STEP_M = 0.1
 @dataclass(frozen=True)
 class Passage:
     """What the record says of the train: axle offsets (≤ 0 behind the leading axle), static
-    axle loads, speed and the time its last axle left the bridge end."""
+    axle loads, speed and the time its last axle left the bridge end; and where the bridge
+    starts and ends."""
 
     axle_offsets_m: NDArray
     axle_loads_N: NDArray
     speed_m_per_s: float
     exit_time_s: float
+    bridge_start_m: float
     bridge_end_m: float
+
+    @property
+    def duration_s(self) -> float:
+        """From the first axle onto the bridge to the last axle off it."""
+        length = -float(np.min(self.axle_offsets_m))
+        return (self.bridge_end_m - self.bridge_start_m + length) / self.speed_m_per_s
 
     def axle_positions(self, time_s: NDArray) -> NDArray:
         """x (n_axles, n_t) of every axle at ``time_s`` (module docstring)."""
@@ -95,13 +100,11 @@ class Passage:
         lead = self.bridge_end_m + length + self.speed_m_per_s * (time_s - self.exit_time_s)
         return lead[None, :] + self.axle_offsets_m[:, None]
 
-    def window(self, time_s: NDArray, bridge_start_m: float) -> NDArray:
+    def window(self, time_s: NDArray) -> NDArray:
         """The samples from one filter period before the first axle enters the bridge to one
         after the last leaves (the passage's weight signal, with the filter's spread)."""
-        length = -float(np.min(self.axle_offsets_m))
-        span = self.bridge_end_m - bridge_start_m
-        enter = self.exit_time_s - (span + length) / self.speed_m_per_s
         pad = 1.0 / LOWPASS_HZ
+        enter = self.exit_time_s - self.duration_s
         return (time_s >= enter - pad) & (time_s <= self.exit_time_s + pad)
 
 
@@ -124,6 +127,7 @@ def passage_of(
         axle_loads_N=np.asarray(mf.axle_loads_N, float),
         speed_m_per_s=cfg.speed_km_per_h / 3.6,
         exit_time_s=float(exit_time_s),
+        bridge_start_m=float(np.min(geo.girder_start_m)),
         bridge_end_m=float(np.max(geo.girder_end_m)),
     )
 
@@ -132,13 +136,13 @@ def passage_of(
 class QuasiStaticModel:
     """The intact structure's influence lines and the bearings' correction terms.
 
-    On the station grid ``x_m`` (n_x,), for a downward unit load on the left and the right
-    rail (axis 1: 0 left, 1 right): ``lines`` (n_x, 2, n_ch) the channels' intact influence
-    lines (displacement rows; a bearing force channel is its spring's deformation, scaled by
-    k_s at prediction); ``bearing_lines`` (n_x, 2, n_s) those of Sᵀ (the bearing
-    deformations, intact); ``compliance`` G (n_s, n_s); ``rs`` (n_ch, n_s) R S; the intact
-    spring stiffness k₀, the spring index of force channels (−1 else); and the terms of the
-    inertia correction (module docstring): the lines of K₀⁻¹MW and K₀⁻¹MS, SᵀMW, SᵀMS.
+    On the station grid ``x_m`` (n_x,), for a downward unit axle load (half on each rail):
+    ``lines`` (n_x, n_ch) the channels' intact influence lines (displacement rows; a bearing
+    force channel is its spring's deformation, scaled by k_s at prediction);
+    ``bearing_lines`` (n_x, n_s) those of Sᵀ (the bearing deformations, intact);
+    ``compliance`` G (n_s, n_s); ``rs`` (n_ch, n_s) R S; the intact spring stiffness k₀; the
+    spring of each bearing channel (−1 for a mid-span one); and the terms of the inertia
+    correction (module docstring): the lines of K₀⁻¹MW and K₀⁻¹MS, SᵀMW, SᵀMS.
     """
 
     channels: tuple[Channel, ...]
@@ -148,14 +152,18 @@ class QuasiStaticModel:
     compliance: NDArray
     rs: NDArray
     spring_stiffness_N_per_m: NDArray
-    force_spring: NDArray
-    bridge_start_m: float
-    spring: NDArray  # the spring of each bearing channel (−1: a mid-span one)
+    spring: NDArray
     spring_labels: tuple[str, ...]
-    inertia_lines: NDArray  # (n_x, 2, n_ch) lines of K₀⁻¹ M W
-    inertia_bearing_lines: NDArray  # (n_x, 2, n_s) lines of T = K₀⁻¹ M S
+    inertia_lines: NDArray  # (n_x, n_ch) lines of K₀⁻¹ M W
+    inertia_bearing_lines: NDArray  # (n_x, n_s) lines of T = K₀⁻¹ M S
     smw: NDArray  # Sᵀ M W (n_s, n_ch)
     sms: NDArray  # Sᵀ M S (n_s, n_s)
+
+    @property
+    def force_spring(self) -> NDArray:
+        """The spring of each force channel (−1 for the others)."""
+        force = np.array([ch.kind == "force" for ch in self.channels], dtype=bool)
+        return np.where(force, self.spring, -1)
 
 
 def _channel_row_matrix(structure: Structure, channels: tuple[Channel, ...]) -> tuple:
@@ -192,14 +200,14 @@ def structure_model(
     contact = geo.rows(x, weight=_blend(scenario, structure, x))
 
     def lines_of(cols: NDArray) -> NDArray:
-        out = np.empty((x.size, 2, cols.shape[1]))
+        """(n_x, n_cols): a downward unit axle load, half on each rail, does work −w."""
+        out = np.empty((x.size, cols.shape[1]))
         for j in range(cols.shape[1]):
             vertical, _ = contact.gather(np.ascontiguousarray(cols[:, j]))
-            out[:, :, j] = -vertical  # a downward unit load does work −w
+            out[:, j] = -0.5 * vertical.sum(axis=1)
         return out
 
     mw, ms = structure.mass @ w, structure.mass @ s
-    spans = span_geometry(scenario.bridge)
     return QuasiStaticModel(
         channels=tuple(channels),
         x_m=x,
@@ -210,8 +218,6 @@ def structure_model(
         spring_stiffness_N_per_m=np.asarray(
             structure.full.bearings.springs.stiffness_N_per_m, float
         ).copy(),
-        force_spring=np.where([ch.kind == "force" for ch in channels], spring, -1).astype(int),
-        bridge_start_m=float(np.min(spans.girder_start_m)),
         spring=spring,
         spring_labels=tuple(structure.bearing_labels),
         inertia_lines=lines_of(lu.solve(np.ascontiguousarray(mw))),
@@ -230,34 +236,15 @@ def _blend(scenario: Scenario, structure: Structure, x: NDArray) -> NDArray:
     return blend_weight(x, lo, hi, scenario.track.fe_blend_length_m)
 
 
-def train_signals(
-    model: QuasiStaticModel, lines: NDArray, passage: Passage, time_s: NDArray
-) -> NDArray:
-    """Σ_axles P_a/2 (line_L + line_R)(x_a(t)), low-passed: (n_lines, n_t)."""
+def _train_signals(x_m: NDArray, lines: NDArray, passage: Passage, time_s: NDArray) -> NDArray:
+    """Σ_axles P_a line(x_a(t)) of every line (columns of ``lines`` on ``x_m``),
+    low-passed: (n_lines, n_t)."""
     x = passage.axle_positions(time_s)
-    both = lines.sum(axis=1)  # (n_x, n_lines): half the axle load on each rail
-    out = np.zeros((both.shape[1], time_s.size))
+    out = np.zeros((lines.shape[1], time_s.size))
     for load, xa in zip(passage.axle_loads_N, x, strict=True):
-        on = np.column_stack(
-            [
-                np.interp(xa, model.x_m, both[:, j], left=0.0, right=0.0)
-                for j in range(both.shape[1])
-            ]
-        )
-        out += 0.5 * load * on.T
-    dt = float(np.median(np.diff(time_s)))
-    return lowpass(out, dt, LOWPASS_HZ)
-
-
-def force_scale(model: QuasiStaticModel) -> NDArray:
-    """k₀ of a force channel's spring, 1 for the others (template units)."""
-    k0 = model.spring_stiffness_N_per_m
-    return np.where(model.force_spring >= 0, k0[np.maximum(model.force_spring, 0)], 1.0)
-
-
-def second_derivative(y: NDArray, dt: float) -> NDArray:
-    """d²y/dt² of low-passed signals (central differences)."""
-    return np.gradient(np.gradient(y, dt, axis=-1), dt, axis=-1)
+        for j in range(lines.shape[1]):
+            out[j] += load * np.interp(xa, x_m, lines[:, j], left=0.0, right=0.0)
+    return lowpass(out, float(np.median(np.diff(time_s))), LOWPASS_HZ)
 
 
 @dataclass(frozen=True)
@@ -270,20 +257,17 @@ class Components:
 
 
 def components(model: QuasiStaticModel, passage: Passage, time_s: NDArray) -> Components:
+    """The passage's signals of every line set, in one sweep over the axles; d²/dt² by
+    central differences of the low-passed signals."""
+    sets = (model.lines, model.bearing_lines, model.inertia_lines, model.inertia_bearing_lines)
+    y = _train_signals(model.x_m, np.hstack(sets), passage, time_s)
+    y0, ys, yw2, yt = np.split(y, np.cumsum([a.shape[1] for a in sets])[:-1])
     dt = float(np.median(np.diff(time_s)))
-    y0 = train_signals(model, model.lines, passage, time_s)
-    ys = train_signals(model, model.bearing_lines, passage, time_s)
-    yw2 = train_signals(model, model.inertia_lines, passage, time_s)
-    yt = train_signals(model, model.inertia_bearing_lines, passage, time_s)
-    d2 = second_derivative
-    return Components(y0 - d2(yw2, dt), -ys + d2(yt, dt), d2(ys, dt))
 
+    def d2(v: NDArray) -> NDArray:
+        return np.gradient(np.gradient(v, dt, axis=-1), dt, axis=-1)
 
-def bearing_terms(model: QuasiStaticModel, k: NDArray) -> tuple[NDArray, NDArray]:
-    """B₁ = M_d RSᵀ and E = M_d (SᵀMW − SᵀMS B₁), (…, n_s, n_ch), of springs k (…, n_s)."""
-    md = correction(model, k)
-    b1 = md @ model.rs.T
-    return b1, md @ (model.smw - model.sms @ b1)
+    return Components(y0 - d2(yw2), -ys + d2(yt), d2(ys))
 
 
 def correction(model: QuasiStaticModel, k: NDArray) -> NDArray:
@@ -294,11 +278,24 @@ def correction(model: QuasiStaticModel, k: NDArray) -> NDArray:
     return np.linalg.solve(a, delta[..., :, None] * np.eye(n))
 
 
+def bearing_terms(model: QuasiStaticModel, k: NDArray) -> tuple[NDArray, NDArray]:
+    """B₁ = M_d RSᵀ and E = M_d (SᵀMW − SᵀMS B₁), (…, n_s, n_ch), of springs k (…, n_s)."""
+    md = correction(model, k)
+    b1 = md @ model.rs.T
+    return b1, md @ (model.smw - model.sms @ b1)
+
+
+def force_stiffness(model: QuasiStaticModel, k: NDArray | None = None) -> NDArray:
+    """k_s of each force channel's spring in ``k`` (…, n_s) (default: the intact k₀), 1 for
+    the other channels: (…, n_ch), what turns a deformation into the channel's units."""
+    k = model.spring_stiffness_N_per_m if k is None else np.asarray(k, float)
+    spring = model.force_spring
+    return np.where(spring >= 0, k[..., np.maximum(spring, 0)], 1.0)
+
+
 def force_factor(model: QuasiStaticModel, k: NDArray) -> NDArray:
     """k_s(h)/k_s⁰ of each force channel's spring, 1 for the others: (…, n_ch)."""
-    spring = model.force_spring
-    ratio = k[..., np.maximum(spring, 0)] / model.spring_stiffness_N_per_m[np.maximum(spring, 0)]
-    return np.where(spring >= 0, ratio, 1.0)
+    return force_stiffness(model, k) / force_stiffness(model)
 
 
 def signals(
@@ -311,19 +308,4 @@ def signals(
     k = model.spring_stiffness_N_per_m if k is None else np.asarray(k, float)
     b1, e = bearing_terms(model, k)
     y = comp.base + b1.T @ comp.term1 + e.T @ comp.term2
-    return y * (force_scale(model) * force_factor(model, k))[:, None]
-
-
-def subset(model: QuasiStaticModel, index: NDArray) -> QuasiStaticModel:
-    """The model of some of its channels (their lines are independent)."""
-    idx = np.asarray(index, dtype=np.int64)
-    return replace(
-        model,
-        channels=tuple(model.channels[i] for i in idx),
-        lines=model.lines[:, :, idx],
-        rs=model.rs[idx],
-        force_spring=model.force_spring[idx],
-        spring=model.spring[idx],
-        inertia_lines=model.inertia_lines[:, :, idx],
-        smw=model.smw[:, idx],
-    )
+    return y * force_stiffness(model, k)[:, None]

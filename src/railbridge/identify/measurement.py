@@ -160,14 +160,11 @@ def read_measurement(path: str | Path) -> Measurement:
     if "train_speed_km_per_h" in ds.attrs:
         speed = float(ds.attrs["train_speed_km_per_h"])
     if "train_n_cars" in ds.attrs:
-        value = ds.attrs["train_n_cars"]
-        if isinstance(value, np.ndarray):
-            value = value.ravel()[0] if value.size == 1 else value.tolist()
-        if isinstance(value, np.generic):
-            value = value.item()
-        if not (isinstance(value, int) and not isinstance(value, bool) and value >= 1):
-            raise InputError(f"{path}: train_n_cars = {value!r}; allowed: an integer ≥ 1")
-        n_cars = int(value)
+        value = np.asarray(ds.attrs["train_n_cars"]).ravel()  # a netCDF attr: 0-d or (1,)
+        shown = value.tolist()[0] if value.size == 1 else value.tolist()
+        if value.size != 1 or value.dtype.kind not in "iu" or shown < 1:
+            raise InputError(f"{path}: train_n_cars = {shown!r}; allowed: an integer ≥ 1")
+        n_cars = int(shown)
     if exit_s is None:
         raise InputError(
             f"{path}: when the train left the bridge is not given; allowed: the attribute "

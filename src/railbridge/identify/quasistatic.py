@@ -29,12 +29,11 @@ wheel forces), is :attr:`QuasiStaticUncertainty.model_rel`, measured by
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from numpy.typing import NDArray
 
-from railbridge.bridge.girder import span_geometry
 from railbridge.identify.influence import (
     LOWPASS_HZ,
     Passage,
@@ -42,15 +41,15 @@ from railbridge.identify.influence import (
     bearing_terms,
     components,
     force_factor,
-    force_scale,
+    force_stiffness,
     passage_of,
     quasi_static_model,
     signals,
-    subset,
 )
 from railbridge.identify.measurement import Measurement
 from railbridge.identify.table import Channel, ModalTable, rate_grid_sd
 from railbridge.indices.filters import lowpass
+from railbridge.params.scenario import Scenario
 
 __all__ = [
     "LOWPASS_HZ",
@@ -63,6 +62,7 @@ __all__ = [
     "design_features",
     "design_map",
     "measured_features",
+    "measurement_passage",
     "passage_of",
     "predicted_amplitudes",
     "quasi_static_channels",
@@ -70,7 +70,6 @@ __all__ = [
     "quasi_static_evidence",
     "quasi_static_model",
     "signals",
-    "subset",
     "waveform_misfit",
 ]
 
@@ -105,7 +104,7 @@ class QuasiStaticUncertainty:
 
     def channel_rel(self, model: QuasiStaticModel) -> NDArray:
         """ε of each of ``model``'s channels (n_ch,)."""
-        amp = np.max(np.abs(model.bearing_lines.sum(axis=1)), axis=0)  # (n_s,)
+        amp = np.max(np.abs(model.bearing_lines), axis=0)  # (n_s,)
         out = np.full(len(model.channels), self.model_rel)
         for i, s in enumerate(model.spring):
             if s < 0:
@@ -165,7 +164,7 @@ def measured_features(
     time_s = np.asarray(time_s, float)
     comp = components(model, passage, time_s)
     dt = float(np.median(np.diff(time_s)))
-    w = passage.window(time_s, model.bridge_start_m)
+    w = passage.window(time_s)
     if not np.any(w):
         raise ValueError("the record does not cover the train's passage")
     before = time_s < time_s[w][0]
@@ -176,7 +175,7 @@ def measured_features(
     gd = comp.base[:, w]
     gg = np.sum(gd * gd, axis=1)
     gg = np.where(gg > 0.0, gg, 1.0)
-    scale = force_scale(model)
+    scale = force_stiffness(model)
     sd = np.where(np.isfinite(noise_sd), noise_sd, estimate_noise_sd(raw))
     # var of ⟨L n, g⟩/|g|²: σ_n² |Lᵀ g|²/|g|⁴, Lᵀ ≈ L for the zero-phase filter
     full = np.zeros_like(comp.base)
@@ -206,6 +205,17 @@ def predicted_amplitudes(
     return p * force_factor(model, k)
 
 
+def _profiled_chi2(
+    a: NDArray, p: NDArray, var: NDArray, scale_sd: float
+) -> tuple[NDArray, NDArray]:
+    """min over s of Σ_c (a_c − s p_c)²/σ_c² + (s − 1)²/σ_s², and the s (…): the train's
+    weight profiled out (module docstring)."""
+    ws = 1.0 / scale_sd**2
+    s = (np.sum(a * p / var, -1) + ws) / (np.sum(p * p / var, -1) + ws)
+    r = a - s[..., None] * p
+    return np.sum(r * r / var, -1) + ws * (s - 1.0) ** 2, s
+
+
 def quasi_static_costs(
     features: QuasiStaticFeatures,
     predicted: NDArray,
@@ -223,11 +233,8 @@ def quasi_static_costs(
     var = features.noise_sd**2 + (eps * predicted) ** 2
     if model_sd is not None:
         var = var + model_sd**2
-    ws = 1.0 / unc.scale_sd**2
-    s = (np.sum(a * predicted / var, -1) + ws) / (np.sum(predicted**2 / var, -1) + ws)
-    r = a - s[..., None] * predicted
-    cost = 0.5 * (np.sum(r * r / var, -1) + ws * (s - 1.0) ** 2) + 0.5 * np.sum(np.log(var), -1)
-    return cost, s
+    chi2, s = _profiled_chi2(a, predicted, var, unc.scale_sd)
+    return 0.5 * chi2 + 0.5 * np.sum(np.log(var), -1), s
 
 
 def waveform_misfit(features: QuasiStaticFeatures, fitted: NDArray) -> NDArray:
@@ -251,10 +258,19 @@ class QuasiStaticEvidence:
     model: QuasiStaticModel
     uncertainty: QuasiStaticUncertainty
     predicted: NDArray  # p (case, rate, n_qs)
+    model_rel: NDArray  # ε of each channel
     cost: NDArray  # (case, rate)
     scale: NDArray  # s (case, rate)
     misfit: NDArray  # waveform misfit at the least-cost hypothesis (n_qs,)
     rejected: str | None = None  # why the features are not used (None: they are)
+
+    @property
+    def used(self) -> bool:
+        return self.rejected is None
+
+    def fitted(self, hypothesis: tuple[int, int]) -> NDArray:
+        """s p (n_qs,) of one (case, rate) hypothesis: its amplitudes with its weight."""
+        return self.scale[hypothesis] * self.predicted[hypothesis]
 
     def costs_for(self, k: NDArray, rate_axes: tuple[int, ...]) -> tuple[NDArray, NDArray]:
         """Cost and p of other hypotheses: spring stiffness ``k`` (…, n_s) on a grid whose
@@ -265,9 +281,21 @@ class QuasiStaticEvidence:
             p,
             self.uncertainty,
             model_sd=rate_grid_sd(p, rate_axes),
-            model_rel=self.uncertainty.channel_rel(self.model),
+            model_rel=self.model_rel,
         )
         return cost, p
+
+    def as_map(self) -> QuasiStaticMap:
+        """The identifiability map's quasi-static part with this measurement's noise."""
+        return QuasiStaticMap(self.features, self.predicted, self.uncertainty, self.model_rel)
+
+
+def measurement_passage(measurement: Measurement, scenario: Scenario) -> Passage:
+    """The passage a measurement records: ``scenario``'s train with the measured car count
+    and speed, timed by the measured exit."""
+    return passage_of(
+        scenario, measurement.exit_time_s, measurement.speed_km_per_h, measurement.n_cars
+    )
 
 
 def quasi_static_evidence(
@@ -282,12 +310,9 @@ def quasi_static_evidence(
     if idx.size == 0:
         return None
     channels = tuple(measurement.channels[i] for i in idx)
-    scenario = table.basis.scenario
-    passage = passage_of(
-        scenario, measurement.exit_time_s, measurement.speed_km_per_h, measurement.n_cars
-    )
+    passage = measurement_passage(measurement, table.basis.scenario)
     t = measurement.time_s
-    if not np.any(passage.window(t, float(np.min(span_geometry(scenario.bridge).girder_start_m)))):
+    if not np.any(passage.window(t)):
         return None
     unc = unc or QuasiStaticUncertainty()
     model = quasi_static_model(table.basis, channels)
@@ -297,7 +322,7 @@ def quasi_static_evidence(
     cost, scale = quasi_static_costs(feat, p, unc, model_sd=rate_grid_sd(p, (1,)), model_rel=eps)
     best = np.unravel_index(int(np.argmin(cost)), cost.shape)
     fitted = scale[best] * signals(model, passage, t, table.spring_stiffness[best])
-    misfit = waveform_misfit(feat, fitted[:, passage.window(t, model.bridge_start_m)])
+    misfit = waveform_misfit(feat, fitted[:, passage.window(t)])
     rejected = None
     if np.median(misfit) > MAX_WAVEFORM_MISFIT:  # not the train (or timing) assumed
         rejected = (
@@ -306,7 +331,7 @@ def quasi_static_evidence(
             "train_speed_km_per_h and train_exit_time_s"
         )
     return QuasiStaticEvidence(
-        channels, idx, passage, feat, model, unc, p, cost, scale, misfit, rejected
+        channels, idx, passage, feat, model, unc, p, eps, cost, scale, misfit, rejected
     )
 
 
@@ -315,18 +340,11 @@ def design_features(
 ) -> QuasiStaticFeatures:
     """The features an intact passage would give with sensor noise ``noise_ratio`` × each
     channel's RMS over the passage window (for a map made before any measurement)."""
-    length = -float(np.min(passage.axle_offsets_m))
-    duration = (passage.bridge_end_m - model.bridge_start_m + length) / passage.speed_m_per_s
+    duration = passage.duration_s
     t = np.arange(0.0, duration + 3.0 / LOWPASS_HZ, 1e-3)
-    shifted = Passage(
-        passage.axle_offsets_m,
-        passage.axle_loads_N,
-        passage.speed_m_per_s,
-        duration + 1.0 / LOWPASS_HZ,
-        passage.bridge_end_m,
-    )
+    shifted = replace(passage, exit_time_s=duration + 1.0 / LOWPASS_HZ)
     y = signals(model, shifted, t)
-    w = shifted.window(t, model.bridge_start_m)
+    w = shifted.window(t)
     rms = np.sqrt(np.mean(y[:, w] ** 2, axis=1))
     return measured_features(model, shifted, t, y, noise_ratio * rms, prefiltered=True)
 
@@ -347,11 +365,23 @@ class QuasiStaticMap:
         min_s Σ_c (p_c(a) − s p_c(h))²/σ_c² + (s − 1)²/σ_s², σ_c² = σ_noise,c² + (ε p_c(a))²."""
         pa = self.predicted[a]
         var = self.features.noise_sd**2 + (self.model_rel * pa) ** 2
-        ph = self.predicted
-        ws = 1.0 / self.uncertainty.scale_sd**2
-        s = (np.sum(pa * ph / var, -1) + ws) / (np.sum(ph * ph / var, -1) + ws)
-        r = pa - s[..., None] * ph
-        return np.sum(r * r / var, -1) + ws * (s - 1.0) ** 2
+        return _profiled_chi2(pa, self.predicted, var, self.uncertainty.scale_sd)[0]
+
+    def subset(self, index: list[int]) -> QuasiStaticMap:
+        """The map of some of its channels: a channel's amplitudes, noise and ε do not depend
+        on the others."""
+        idx = np.asarray(index, dtype=np.int64)
+        feat = self.features
+        sub = replace(
+            feat,
+            amplitude=feat.amplitude[idx],
+            noise_sd=feat.noise_sd[idx],
+            template=feat.template[idx],
+            measured=feat.measured[idx],
+            p1=feat.p1[:, idx],
+            p2=feat.p2[:, idx],
+        )
+        return QuasiStaticMap(sub, self.predicted[..., idx], self.uncertainty, self.model_rel[idx])
 
 
 def design_map(

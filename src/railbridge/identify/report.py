@@ -129,10 +129,11 @@ def quasi_static_lines(ident) -> list[str]:
             "No displacement or force channel covers the passage: the quasi-static features "
             "(the response to the train's weight) are not used.",
         ]
-    if qs.rejected:
+    if not qs.used:
         return ["", f"Quasi-static features not used: {qs.rejected}."]
-    ci, ri = ident.best()
-    s = float(qs.scale[ci, ri])
+    best = ident.best()
+    s = float(qs.scale[best])
+    fitted = qs.fitted(best)
     lines = [
         "",
         f"## Quasi-static features (low-passed at {LOWPASS_HZ:g} Hz, {qs.passage.axle_loads_N.size}"
@@ -146,7 +147,7 @@ def quasi_static_lines(ident) -> list[str]:
     ]
     for i, ch in enumerate(qs.channels):
         a, sd = qs.features.amplitude[i], qs.features.noise_sd[i]
-        lines.append(f"| {ch.label} | {a:.3f} ± {sd:.3f} | 1 | {s * qs.predicted[ci, ri, i]:.3f} |")
+        lines.append(f"| {ch.label} | {a:.3f} ± {sd:.3f} | 1 | {fitted[i]:.3f} |")
     return lines
 
 
@@ -173,15 +174,12 @@ def identification_json(ident) -> dict:
             for m, fam in zip(ident.modes, ident.matched_families(), strict=True)
         ],
         "quasi_static": None
-        if ident.quasi_static is None or ident.quasi_static.rejected
+        if ident.quasi_static is None or not ident.quasi_static.used
         else {
             "channels": [ch.label for ch in ident.quasi_static.channels],
             "amplitude": ident.quasi_static.features.amplitude.tolist(),
             "amplitude_sd": ident.quasi_static.features.noise_sd.tolist(),
-            "predicted_at_verdict": (
-                ident.quasi_static.predicted[ident.best()]
-                * float(ident.quasi_static.scale[ident.best()])
-            ).tolist(),
+            "predicted_at_verdict": ident.quasi_static.fitted(ident.best()).tolist(),
         },
         "two_damages": None
         if ident.pairs is None
@@ -216,6 +214,6 @@ def write_report(ident, out_dir: Path) -> list[Path]:
         Path(tmp).write_text(json.dumps(identification_json(ident), indent=1), encoding="utf-8")
     posterior_figure(ident, png)
     out = [md, js, png]
-    if ident.quasi_static is not None and not ident.quasi_static.rejected:
+    if ident.quasi_static is not None and ident.quasi_static.used:
         out.append(quasi_static_figure(ident, out_dir / "quasi_static.png"))
     return out

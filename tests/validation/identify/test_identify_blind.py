@@ -49,6 +49,16 @@ def test_fewer_channels_raise_no_false_alarm(table, labels):
     assert identify(m, table.basis.scenario, table=table).verdict.intact
 
 
+def _assert_named_alone(v, true: dict) -> None:
+    """Intact reported intact; a damage as the one true case with the rate in its interval."""
+    if true["case"] == 0:
+        assert v.intact
+        return
+    assert v.cases == (true["case"],)
+    lo, hi = v.rate_interval
+    assert lo <= true["rate"] <= hi
+
+
 @pytest.mark.parametrize(
     "name", sorted(n for n, t in TRUTH.items() if t["case"] in (0, 3, 5, 7, 8))
 )
@@ -57,15 +67,8 @@ def test_z_bearing_deformations_name_the_damaged_bearing(table, name):
     features tell every vertical bearing from the others: z damage at 40 % and 80 % is
     reported as the one true case with the rate in its interval, and the intact bridge
     as intact (the modes alone give #3 or #5, #7 or #8)."""
-    true = TRUTH[name]
     m = read_measurement(BLIND / f"{name}.nc").select((VERT, LAT, FX, *Z))
-    v = identify(m, table.basis.scenario, table=table).verdict
-    if true["case"] == 0:
-        assert v.intact
-        return
-    assert v.cases == (true["case"],)
-    lo, hi = v.rate_interval
-    assert lo <= true["rate"] <= hi
+    _assert_named_alone(identify(m, table.basis.scenario, table=table).verdict, TRUTH[name])
 
 
 BLIND8 = BLIND.parent / "blind8"
@@ -78,16 +81,9 @@ def test_the_default_eight_car_train_with_every_channel(table, name):
     and #7 at 80 %, #5 and #8 at 40 %, #2 at 80 %, #1 at 40 %), all eight channels: the
     damaged bearing is named alone with the rate in its interval, the intact bridge is
     intact."""
-    true = TRUTH8[name]
     m = read_measurement(BLIND8 / f"{name}.nc")
     assert m.n_cars == 8
-    v = identify(m, table.basis.scenario, table=table).verdict
-    if true["case"] == 0:
-        assert v.intact
-        return
-    assert v.cases == (true["case"],)
-    lo, hi = v.rate_interval
-    assert lo <= true["rate"] <= hi
+    _assert_named_alone(identify(m, table.basis.scenario, table=table).verdict, TRUTH8[name])
 
 
 def test_one_damage_with_the_weight_is_not_taken_for_two(table, pairs):
@@ -95,5 +91,5 @@ def test_one_damage_with_the_weight_is_not_taken_for_two(table, pairs):
     error): #3 at 80 % with every channel stays one damage, #3 alone."""
     m = read_measurement(BLIND / "m06.nc")
     r = identify(m, table.basis.scenario, table=table, pairs=True, pairs_table=pairs)
-    assert r.quasi_static is not None and r.quasi_static.rejected is None
+    assert r.quasi_static is not None and r.quasi_static.used
     assert r.verdict.cases == (3,) and r.pairs is not None and r.pairs.p_two < 0.5

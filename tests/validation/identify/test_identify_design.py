@@ -7,8 +7,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from railbridge.identify.design import equal_noise_weights, identifiability
-from railbridge.identify.table import Channel, channel_shapes
+from railbridge.identify.design import sensor_map
+from railbridge.identify.quasistatic import passage_of
+from railbridge.identify.table import Channel
 
 MID = (
     Channel("bridge_midspan_vertical_acceleration", 1),
@@ -18,8 +19,8 @@ FX = Channel("bearing_force", "span1.fixed.x")
 
 
 def _map(table, channels, noise=0.05):
-    shapes = channel_shapes(table, channels)
-    return identifiability(table, shapes, weights=equal_noise_weights(shapes), noise_ratio=noise)
+    """The modal map alone."""
+    return sensor_map(table, channels, noise_ratio=noise)
 
 
 def test_mid_span_channels_cannot_see_x_damage_and_confuse_mirror_pairs(table):
@@ -61,22 +62,8 @@ def test_more_noise_never_separates_more(table):
 
 def _qs_map(table, channels, noise=0.05):
     """The map with the quasi-static part of a one-car passage at 350 km/h."""
-    from railbridge.identify.quasistatic import (
-        design_map,
-        passage_of,
-        quasi_static_channels,
-        quasi_static_model,
-    )
-
-    shapes = channel_shapes(table, channels)
-    rows = quasi_static_channels(channels)
-    model = quasi_static_model(table.basis, tuple(channels[i] for i in rows))
-    qmap = design_map(
-        model, passage_of(table.basis.scenario, 0.0, None, 1), table.spring_stiffness, noise
-    )
-    return identifiability(
-        table, shapes, weights=equal_noise_weights(shapes), noise_ratio=noise, quasi_static=qmap
-    )
+    passage = passage_of(table.basis.scenario, 0.0, None, 1)
+    return sensor_map(table, channels, noise_ratio=noise, passage=passage)
 
 
 def test_the_weight_on_the_loaded_side_bearings_tells_the_ends_apart(table):
@@ -94,13 +81,12 @@ def test_the_weight_on_the_loaded_side_bearings_tells_the_ends_apart(table):
     assert m4.identifiable(7, 0.4) and m4.identifiable(8, 0.4)
 
 
-def test_the_quasi_static_part_never_hides_what_the_modes_show(table):
-    """Adding evidence can only separate more: every (case, rate) the modal map identifies
-    stays identified with the quasi-static part of the same channels."""
+def test_the_weight_on_the_fixed_bearings_x_force_names_the_exit_end(table):
+    """The same three channels, the x force's amplitude under the train's weight added: the
+    modes alone confuse #5 (x-sliding, z) with #3 at 80 %; the weight on the fixed bearing
+    tells them apart (its x force stays as it is with #5, falls with #3)."""
     modal = _map(table, (*MID, FX))
     both = _qs_map(table, (*MID, FX))
-    for case in modal.cases:
-        for rate in modal.rates:
-            if modal.identifiable(case, rate):
-                assert both.identifiable(case, rate)
-    assert both.detected[modal.detected].all()
+    assert 3 in modal.confused[4][3]
+    assert both.identifiable(5, 0.8)
+    assert both.detected[modal.detected].all()  # evidence added hides nothing

@@ -3,6 +3,7 @@ train's weight against closed forms, a rebuilt damaged structure and a coupled r
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -12,7 +13,6 @@ from railbridge.identify.forward import scenario_with_damage, spring_coefficient
 from railbridge.identify.influence import structure_model
 from railbridge.identify.measurement import read_measurement
 from railbridge.identify.quasistatic import (
-    Passage,
     QuasiStaticUncertainty,
     measured_features,
     passage_of,
@@ -20,6 +20,7 @@ from railbridge.identify.quasistatic import (
     quasi_static_costs,
     quasi_static_model,
     signals,
+    waveform_misfit,
 )
 from railbridge.identify.table import Channel
 from railbridge.params import scenario_from_dict
@@ -77,7 +78,7 @@ def test_influence_lines_of_a_simply_supported_beam(simple_beam_scenario):
     a = model.x_m - geo.entry_bearing_m[0]
     span = b.span_length_m
     on = (a > 0.05 * span) & (a < 0.95 * span)
-    line = model.lines[on].mean(axis=1)  # unit axle load, half on each rail
+    line = model.lines[on]  # unit axle load, half on each rail
     ar = np.minimum(a[on], span - a[on])
     ei = b.youngs_modulus_Pa * b.vertical_second_moment_m4
     expected = -ar * (3 * span**2 - 4 * ar**2) / (48 * ei)
@@ -125,20 +126,14 @@ def test_a_coupled_run_matches_the_static_prediction(basis):
     # the spread over track samples (docs/identify.md): up to 8 % on the lightly loaded
     # far-side bearings, 3 % on the others
     np.testing.assert_allclose(feat.amplitude, 1.0, atol=0.08)
-    # a timing error of 0.1 s (10 m) would leave a residual of the waveform's size
-    resid = feat.measured - feat.amplitude[:, None] * feat.template
-    rel = np.sqrt(np.mean(resid**2, axis=1) / np.mean(feat.template**2, axis=1))
-    assert np.all(rel < 0.2)
-    late = Passage(
-        passage.axle_offsets_m,
-        passage.axle_loads_N,
-        passage.speed_m_per_s,
-        passage.exit_time_s + 0.1,
-        passage.bridge_end_m,
-    )
+    # the scaled intact waveform explains the record (the spread runs: misfit ≤ 0.052 with
+    # 5 % noise, docs/identify.md); a timing error of 0.1 s (10 m) leaves twice the misfit
+    misfit = waveform_misfit(feat, feat.amplitude[:, None] * feat.template)
+    assert np.all(misfit < 0.2)
+    late = replace(passage, exit_time_s=passage.exit_time_s + 0.1)
     off = measured_features(model, late, m.time_s, m.data[idx], m.noise_sd[idx])
-    r_off = off.measured - off.amplitude[:, None] * off.template
-    assert np.all(np.mean(r_off**2, axis=1) > 4 * np.mean(resid**2, axis=1))
+    off_misfit = waveform_misfit(off, off.amplitude[:, None] * off.template)
+    assert np.all(off_misfit > 2 * misfit)
 
 
 def test_cost_profiles_the_train_weight_out():
@@ -213,8 +208,6 @@ def test_a_wrong_train_is_refused_not_fitted(table):
     """The amplitudes mean nothing when the record is not the assumed passage: an 8-car
     train, or the exit time 0.1 s off, assumed for the one-car record is rejected by its
     waveform; the true passage is not (docs/identify.md: 0.052 at most against ≥ 0.111)."""
-    from dataclasses import replace
-
     from railbridge.identify.quasistatic import quasi_static_evidence
 
     m = read_measurement(BLIND / "m06.nc")  # damaged: the waveform is not the intact one
