@@ -181,6 +181,18 @@ def _preflight(sc: Any, source: Path | None, max_memory: float | None) -> Any:
         raise InputError(f"{source or '<built-in default>'}: {exc}") from None
 
 
+def _announce_compilation() -> None:
+    """One line before a first run after an install, while numba compiles the kernels."""
+    from railbridge.kernel_cache import cold_kernel_sources
+
+    if cold_kernel_sources():
+        click.echo(
+            "first run after an install: numba compiles the kernels this run needs (a few "
+            "seconds before the progress bar; later runs load them from its cache)",
+            err=True,
+        )
+
+
 @main.command()
 @click.argument("scenario", required=False, type=click.Path(path_type=Path))
 @click.option(
@@ -232,6 +244,7 @@ def run(
     )
     if estimate.plan.n_steps > _LONG_RUN_STEPS:
         click.echo(f"a long run: {_describe_estimate(estimate)}", err=True)
+    _announce_compilation()
     # the result's temporary file is opened before the run: a folder that cannot take it
     # fails now, not after the simulation
     with (

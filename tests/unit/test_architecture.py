@@ -19,6 +19,7 @@ LAYERS = {
     "errors": 0,
     "cost": 0,
     "cli_errors": 0,
+    "kernel_cache": 0,
     "outputs": 0,
     "params": 0,
     # kernels

@@ -20,6 +20,7 @@ def test_case_limits_follow_the_track_and_the_axle_load():
     assert slab["max_derailment_factor"] == 0.8 and slab["max_wheel_unloading_rate"] == 0.6
 
 
+@pytest.mark.slow
 def test_a_moving_force_run_shows_na_where_it_has_no_vehicle_and_a_verdict_elsewhere():
     sc = scenario_from_dict(
         {

@@ -199,8 +199,12 @@ def test_lm71_layout_on_a_31_5_m_span():
         positions, [15.75 - 2.4, 15.75 - 0.8, 15.75 + 0.8, 15.75 + 2.4], rtol=1e-12, atol=0.0
     )
     np.testing.assert_allclose(loads, [250e3] * 4, rtol=1e-12, atol=0.0)
-    assert [(s.start_m, s.end_m) for s in segments] == pytest.approx(
-        [(0.0, 15.75 - 3.2), (15.75 + 3.2, 31.5)], rel=1e-12, abs=1e-12
+    # each segment's (start, end) pair, compared as one array of shape (2, 2): rounding only
+    np.testing.assert_allclose(
+        [(s.start_m, s.end_m) for s in segments],
+        [(0.0, 15.75 - 3.2), (15.75 + 3.2, 31.5)],
+        rtol=1e-12,
+        atol=1e-12,
     )
     total = loads.sum() + sum(s.load_N_per_m * (s.end_m - s.start_m) for s in segments)
     # 4 × 250 kN + 80 kN/m × (31.5 − 6.4) m = 3008 kN, rounding only

@@ -85,6 +85,7 @@ def test_bad_input_is_one_line_and_exit_2(tmp_path, args, needle):
     assert not (tmp_path / "out" / "report.html").exists()
 
 
+@pytest.mark.slow
 def test_compare_intact_and_coupled(tmp_path):
     scenario = tmp_path / "damaged.toml"
     scenario.write_text(
@@ -114,6 +115,7 @@ def test_compare_intact_and_coupled(tmp_path):
     assert fast_a == pytest.approx(coupled_a, rel=3e-2)  # the fast path's EN-band bound
 
 
+@pytest.mark.slow
 def test_trains_take_library_vehicles_and_vehicle_files(tmp_path):
     shown = CliRunner().invoke(main, ["vehicle", "show", "hslm_a2"], catch_exceptions=False)
     train_file = tmp_path / "my_train.toml"

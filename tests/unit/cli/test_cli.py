@@ -79,6 +79,7 @@ run_out_time_s = 0.0
 """
 
 
+@pytest.mark.slow
 def test_run_and_plot_a_tiny_scenario(tmp_path):
     path = tmp_path / "tiny.toml"
     path.write_text(TINY_TOML)

@@ -244,6 +244,7 @@ def test_run_refuses_a_too_large_time_step_before_any_build(tmp_path, monkeypatc
     assert result.exit_code == 2 and "accuracy limit" in result.stderr
 
 
+@pytest.mark.slow
 def test_ctrl_c_exits_130_and_leaves_no_temporary_file(tmp_path):
     """Issue 12 item 10: Ctrl-C (SIGINT) and SIGTERM stop a run with status 130, cleaned up."""
     for sig in (signal.SIGINT, signal.SIGTERM):

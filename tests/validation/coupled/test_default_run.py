@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import tomllib
 
+import pytest
 from click.testing import CliRunner
 
 from railbridge.cli import main
@@ -26,6 +27,7 @@ def test_the_default_irregularity_is_the_slab_tracks_and_ballasted_gets_the_germ
     }  # fmt: skip
 
 
+@pytest.mark.slow
 def test_the_default_run_passes_every_safety_and_comfort_limit(tmp_path):
     """The full default case (8 cars, ≈ 35 s): ΔP/P < 0.6, Q/P < 0.8, comfort, deck."""
     ds = run_scenario(load_scenario(None))

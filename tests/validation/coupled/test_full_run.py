@@ -61,6 +61,7 @@ def test_reproducible(tiny):
     assert again.attrs["scenario"] == ds.attrs["scenario"]
 
 
+@pytest.mark.slow
 def test_crawling_train_gives_the_static_deflection():
     sc = scenario_from_dict(
         {
@@ -177,6 +178,7 @@ def test_bearing_forces_balance_the_wheel_loads_on_the_girder(tiny):
     assert moment / load == pytest.approx(sc.bridge.track_offset_m, rel=1e-3)
 
 
+@pytest.mark.slow
 def test_reduced_track_blend_keeps_the_static_wheel_load():
     """Slab track, no irregularity: the wheels go from the reduced track onto the FE rails
     (blend over 5 m) and back without a jump — the wheel loads stay near their static value

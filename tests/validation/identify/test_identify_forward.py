@@ -40,6 +40,7 @@ def test_one_intact_basis_gives_the_damaged_structures_poles(basis, case, rate):
     np.testing.assert_allclose(zeta_r, zeta_e, rtol=2e-2)
 
 
+@pytest.mark.slow
 def test_intact_poles_match_the_rebuild(basis):
     k, c = spring_coefficients(basis.scenario)
     reduced = damped_modes(basis, k, c, f_max_Hz=F_MAX).poles

@@ -29,6 +29,7 @@ def _write_csv(path: Path, x, columns: dict) -> Path:
     return path
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("wavelength_m", [100.0, 40.0, 15.0])
 def test_a_sinusoid_from_a_profile_file_reproduces_the_quarter_car_transfer(tmp_path, wavelength_m):
     """The quarter-car |H(ω)| test of tests/validation/vehicle, driven through the file path:
@@ -142,6 +143,7 @@ def test_a_profile_file_of_a_random_sample_runs_as_the_sample(tmp_path):
     assert "file_sha256" in file_run.attrs["scenario"]
 
 
+@pytest.mark.slow
 def test_a_cosine_dip_on_smooth_track_loads_the_wheels_where_it_is(tmp_path):
     from railbridge.solver.preflight import axle_offsets, plan_run
 

@@ -87,6 +87,7 @@ def _observed_and_single_span(sc, ds_long, ds_one):
     return u_long[lag : lag + u_one.size], u_one
 
 
+@pytest.mark.slow
 def test_moving_forces_on_twenty_independent_spans_repeat_the_single_span():
     """Rigid piers and no track: the spans share nothing, so each one is the single span."""
     sc = scenario_from_dict(_moving_force(N_SPANS, "rigid"))
@@ -100,6 +101,7 @@ def test_moving_forces_on_twenty_independent_spans_repeat_the_single_span():
     np.testing.assert_allclose(u, u_one, rtol=0.0, atol=1e-7 * peak)
 
 
+@pytest.mark.slow
 def test_moving_forces_on_twenty_spans_on_shared_piers_stay_close_to_one_span(twenty):
     """Beam piers: each interior pier carries two girders, which couples the spans."""
     sc, st = twenty
@@ -115,6 +117,7 @@ def test_moving_forces_on_twenty_spans_on_shared_piers_stay_close_to_one_span(tw
     np.testing.assert_allclose(u, u_one, rtol=0.0, atol=0.1 * peak)
 
 
+@pytest.mark.slow
 def test_modes_command_on_a_ten_span_bridge(tmp_path):
     """The issue's scenario: ten spans with the default slab track."""
     path = tmp_path / "ten.toml"

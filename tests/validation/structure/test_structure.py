@@ -6,12 +6,12 @@ import math
 
 import numpy as np
 import pytest
-import scipy.linalg
 import scipy.sparse.linalg as spla
 
 from railbridge.fem import Dof, energy_fractions, lowest_modes
 from railbridge.fem.parts import NodeKind
 from railbridge.params import default_scenario, scenario_from_dict
+from railbridge.solver.factor import factor_spd
 from railbridge.structure.model import build_structure, structure_modes
 
 
@@ -138,8 +138,11 @@ def test_assembled_matrices_symmetric_and_definite(default_structure):
     st = default_structure
     for a in (st.mass, st.stiffness, st.damping):
         assert abs(a - a.T).max() <= 1e-9 * abs(a).max()
-    m = st.mass.toarray()
-    scipy.linalg.cholesky(m)  # raises if M is not positive definite
+    # a sparse Cholesky (CHOLMOD) raises if M is not positive definite, as the dense one
+    # does, without a 12,012² dense copy
+    factor_spd(st.mass, method="cholmod")
+    with pytest.raises(ValueError, match="not positive definite"):  # the check can fail
+        factor_spd(-st.mass, method="cholmod")
     modes = lowest_modes(st.stiffness, st.mass, 3)
     assert modes.frequencies_Hz[0] > 1.0  # grounded structure: no rigid-body or mechanism mode
 

@@ -16,6 +16,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+import pytest
 from click.testing import CliRunner
 from distributed import LocalCluster
 
@@ -79,8 +80,11 @@ def _single_runs_in_fresh_process(tmp_path: Path, cases) -> list[Path]:
     return paths
 
 
+@pytest.mark.slow
 def test_two_case_study_on_two_dask_workers_equals_the_single_runs(tmp_path):
-    spec = _spec(FULL_CHEAP, {"damage.case": [3], "damage.rate": [0.0, 0.6]})
+    # the mechanism (cases on Dask workers, combined bit for bit) is the train model's
+    # business nowhere: moving axle loads keep it a few seconds a run
+    spec = _spec(FORCES_CHEAP, {"damage.case": [3], "damage.rate": [0.0, 0.6]})
     plan = plan_study(spec)
     assert len(plan.unique_hashes) == 2
     report = run_study(plan, tmp_path / "study", workers=2)
@@ -116,6 +120,7 @@ def _sweep_file(tmp_path: Path, overrides: dict, parameters: dict) -> Path:
     return path
 
 
+@pytest.mark.slow
 def test_killed_study_recomputes_only_the_missing_cases(tmp_path):
     parameters = {"damage.case3.rate": [0.0, 0.2, 0.4, 0.6, 0.8]}
     sweep = _sweep_file(tmp_path, FORCES_CHEAP, parameters)
@@ -177,6 +182,7 @@ def test_killed_study_recomputes_only_the_missing_cases(tmp_path):
     assert everything - done_before <= set(computed)
 
 
+@pytest.mark.slow
 def test_a_failing_case_is_listed_and_does_not_stop_the_others(tmp_path):
     # the full car refuses a 2 ms step inside run_scenario (explicit wheel-rail limit)
     overrides = {k: v for k, v in FORCES_CHEAP.items() if k != "train.model"}

@@ -41,6 +41,7 @@ def test_a_mixed_formations_static_wheel_loads_are_each_cars_own():
     np.testing.assert_allclose(spacing, [25.225] + [24.775] * 5 + [25.225], rtol=1e-12)
 
 
+@pytest.mark.slow
 def test_a_formation_of_identical_cars_equals_the_simple_form_bit_for_bit():
     base = {
         "run": {"lead_in_length_m": 2.0, "run_out_time_s": 0.0},

@@ -104,6 +104,7 @@ def test_single_axle_from_a_file_matches_the_modal_solution(tmp_path):
     assert peak / (170e3 * L**3 / (48 * EI)) == pytest.approx(1.09645, rel=1e-2)
 
 
+@pytest.mark.slow
 def test_twelve_axle_train_from_a_file_matches_the_modal_superposition(tmp_path):
     speed = 200 / 3.6
     ds = _run_cli(
@@ -146,6 +147,7 @@ def test_vehicle_show_reads_back_as_the_same_vehicle(name):
     assert vehicle_definition(back)["name"] == name
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(("name", "model"), [("seed_crh380b", "full"), ("hslm_a3", "moving_force")])
 def test_a_run_with_the_printed_file_equals_the_run_with_the_name(tmp_path, name, model):
     (tmp_path / "car.toml").write_text(vehicle_show_text(name))
@@ -283,6 +285,7 @@ def test_every_example_vehicle_file_is_valid(path):
     assert vehicle_from_spec(load_vehicle_file(path)) is not None
 
 
+@pytest.mark.slow
 def test_run_scenario_takes_vehicle_objects_built_in_a_script():
     """Issue 13 item 5: the API takes a Vehicle, SprungMass or MovingForceTrain object."""
     from dataclasses import replace
