@@ -20,13 +20,15 @@ def test_case_limits_follow_the_track_and_the_axle_load():
     assert slab["max_derailment_factor"] == 0.8 and slab["max_wheel_unloading_rate"] == 0.6
 
 
-@pytest.mark.slow
 def test_a_moving_force_run_shows_na_where_it_has_no_vehicle_and_a_verdict_elsewhere():
+    # one car's axle loads on ballasted track (its 3.5 m/s² deck limit): what is shown
+    # depends on the train model and the track, not on the train's length
     sc = scenario_from_dict(
         {
-            "train": {"model": "moving_force", "vehicle": "hslm_a1"},
+            "train": {"model": "moving_force", "vehicle": "seed_crh380b", "n_cars": 1},
             "track": {"model": "ballasted"},
             "irregularity": {"spectrum": "none"},
+            "run": {"run_out_time_s": 0.0},
         }
     )
     ds = run_scenario(sc)
