@@ -399,6 +399,14 @@ def _stored_scenario(result: Path) -> Any:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise InputError(f"{result}: its stored scenario is not valid TOML ({exc})") from None
+    # a resolved scenario names its schema and every table: an empty or cut attribute would
+    # otherwise run the built-in default case without a word
+    if "schema_version" not in data:
+        shown = "empty" if not text.strip() else "without schema_version"
+        raise InputError(
+            f"{result}: its stored scenario is {shown}; allowed: the full resolved scenario "
+            "that railbridge run stores"
+        )
     return scenario_from_dict(data, source=f"{result} (stored scenario)")
 
 

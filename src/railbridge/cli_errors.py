@@ -16,6 +16,7 @@ from typing import Any
 import click
 
 from railbridge.errors import InputError, NumericalError
+from railbridge.outputs import input_scope
 
 __all__ = ["EXIT_FAILURE", "EXIT_INPUT", "EXIT_INTERRUPTED", "RailbridgeGroup", "fail", "guard"]
 
@@ -32,12 +33,16 @@ def fail(message: str, status: int) -> typing.NoReturn:
 
 
 def guard(func: Callable[..., Any]) -> Callable[..., Any]:
-    """Bad input → one line, exit status 2; numerical failure → one line, exit status 1."""
+    """Bad input → one line, exit status 2; numerical failure → one line, exit status 1.
+
+    The command runs in an :func:`~railbridge.outputs.input_scope`: no output it writes may
+    replace a file it has read."""
 
     @functools.wraps(func)
     def wrapper(*args: Any, **kwargs: Any) -> Any:
         try:
-            return func(*args, **kwargs)
+            with input_scope():
+                return func(*args, **kwargs)
         except InputError as exc:
             fail(str(exc), EXIT_INPUT)
         except NumericalError as exc:

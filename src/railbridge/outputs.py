@@ -5,7 +5,10 @@ Every file railbridge writes goes through :func:`atomic_path`: the data are writ
 temporary file beside the target, which is moved over the target only when the writer
 succeeded. The target is checked first (:func:`check_output_path`): it must be a new path or
 a regular file, never a directory, a symbolic link, a FIFO or a device (``os.replace`` would
-put a regular file in their place), and never one of the command's input files.
+put a regular file in their place), and never one of the command's input files: those the
+caller names, and every file read since the command began (:func:`input_scope`,
+:func:`note_input`: scenarios, vehicle files, profiles, sweep files, measurements, results
+read back).
 
 Temporary files are named ``.<stem>.rbtmp-<host>-<pid>-<random><suffix>``. A process killed
 before it could clean up (SIGKILL, power loss) leaves one behind; the next write of the same
@@ -15,6 +18,7 @@ target removes those whose process, on this host, is gone (:func:`remove_stale_t
 from __future__ import annotations
 
 import contextlib
+import contextvars
 import os
 import re
 import socket
@@ -31,13 +35,46 @@ if TYPE_CHECKING:  # pandas is only needed by the caller that passes a table
 
 __all__ = [
     "atomic_path",
+    "check_output_names",
     "check_output_path",
+    "command_inputs",
+    "input_scope",
+    "note_input",
     "prepare_out_dir",
     "remove_stale_temporaries",
     "write_csv",
 ]
 
 _TMP_TAG = "rbtmp"
+
+#: The files read since the current command began; None outside a command (a script that
+#: reads a result and writes it back on purpose is not refused).
+_INPUTS: contextvars.ContextVar[tuple[Path, ...] | None] = contextvars.ContextVar(
+    "railbridge_inputs", default=None
+)
+
+
+@contextlib.contextmanager
+def input_scope() -> Iterator[None]:
+    """Within the block, every file :func:`note_input` records is an input that no output may
+    replace (the command line opens one per command)."""
+    token = _INPUTS.set(())
+    try:
+        yield
+    finally:
+        _INPUTS.reset(token)
+
+
+def note_input(path: str | Path) -> None:
+    """Record ``path`` as an input of the current command (nothing outside a command)."""
+    inputs = _INPUTS.get()
+    if inputs is not None:
+        _INPUTS.set((*inputs, Path(path)))
+
+
+def command_inputs() -> tuple[Path, ...]:
+    """The files read since the current command began (empty outside a command)."""
+    return _INPUTS.get() or ()
 
 
 def _umask() -> int:
@@ -71,8 +108,9 @@ def check_output_path(
     """Refuse an output path that writing would destroy something at (one line, exit 2).
 
     Allowed: a path that does not exist yet, or an existing regular file that is none of
-    ``inputs``. Refused: a directory, a symbolic link, a FIFO, a device or socket, an input
-    file of the same command (same inode), and a path whose parent is a file.
+    ``inputs`` nor a file the command has read (:func:`note_input`). Refused: a directory, a
+    symbolic link, a FIFO, a device or socket, an input file of the same command (same
+    inode), and a path whose parent is a file.
 
     Returns
     -------
@@ -96,7 +134,7 @@ def check_output_path(
         raise InputError(f"{path}: cannot write the {what} ({exc.strerror})") from None
     if not stat.S_ISREG(st.st_mode):
         raise InputError(f"{path}: the {what} path is {_kind(st.st_mode)}; {allowed}")
-    for given in inputs:
+    for given in (*inputs, *command_inputs()):
         if given is None:
             continue
         with contextlib.suppress(OSError):
@@ -106,6 +144,14 @@ def check_output_path(
                     "that is not an input"
                 )
     return path
+
+
+def check_output_names(folder: str | Path, names: Iterable[str]) -> None:
+    """:func:`check_output_path` for each file ``folder/name`` a command will write: called
+    once its inputs are read, so that an input under one of those names is refused before
+    any work, not when the report is written."""
+    for name in names:
+        check_output_path(Path(folder) / name)
 
 
 def prepare_out_dir(path: str | Path) -> Path:

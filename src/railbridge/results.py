@@ -28,7 +28,7 @@ from railbridge.indices import (
     wheel_unloading_rate,
     wheelset_lateral_force,
 )
-from railbridge.outputs import atomic_path
+from railbridge.outputs import atomic_path, note_input
 from railbridge.params.loading import scenario_to_toml
 from railbridge.params.scenario import Scenario
 
@@ -230,7 +230,9 @@ def write_result(ds: xr.Dataset, path: str | Path, *, atomic: bool = True) -> Pa
 
 
 def read_result(path: str | Path) -> xr.Dataset:
-    """Open a result file into memory."""
+    """Open a result file into memory (an input of the current command: no output of it may
+    replace the file)."""
+    note_input(path)
     with xr.open_dataset(path, engine="h5netcdf") as ds:
         return ds.load()
 

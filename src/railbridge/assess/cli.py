@@ -177,6 +177,8 @@ def assess(
     forces on the scenario's 3D structure (its damage included) by modal superposition;
     envelopes, EN 1990 A2.4.4 checks and an HTML report in the output folder.
     """
+    from railbridge.assess.report import REPORT_FILES
+    from railbridge.outputs import check_output_names
     from railbridge.params import load_scenario
 
     if scenario is not None and not scenario.exists():
@@ -198,6 +200,7 @@ def assess(
     if not opts.trains:
         raise InputError("--trains: allowed: one or more train names or vehicle files")
     sc = load_scenario(scenario)
+    check_output_names(out_dir, REPORT_FILES)  # the inputs read so far may not be replaced
     top = 1.2 * opts.line_speed(sc)
     if not 0 < opts.min_speed_km_per_h < top:
         raise InputError(

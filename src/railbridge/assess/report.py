@@ -32,7 +32,16 @@ from railbridge.params import scenario_to_toml
 from railbridge.plot.save import FIGURE_DPI, save_figure
 from railbridge.structure.model import structure_modes
 
-__all__ = ["assessment_dataset", "format_value", "report_html", "write_assessment"]
+__all__ = [
+    "REPORT_FILES",
+    "assessment_dataset",
+    "format_value",
+    "report_html",
+    "write_assessment",
+]
+
+#: The files of the output folder with fixed names (the figures' names follow the checks).
+REPORT_FILES = ("assessment.nc", "report.html")
 
 
 def format_value(value: float, units: str) -> str:
@@ -301,10 +310,11 @@ def write_assessment(
         written.append(save_figure(fig, out / "figures" / f"{name}.png"))
         pngs[name] = _png(fig)
     ds = assessment_dataset(result, opts, intact)
-    with atomic_path(out / "assessment.nc") as tmp:
+    nc, html = (out / name for name in REPORT_FILES)
+    with atomic_path(nc) as tmp:
         ds.to_netcdf(tmp, engine="h5netcdf")
-    written.append(out / "assessment.nc")
-    with atomic_path(out / "report.html") as tmp:
+    written.append(nc)
+    with atomic_path(html) as tmp:
         tmp.write_text(report_html(result, opts, pngs, intact, coupled), encoding="utf-8")
-    written.append(out / "report.html")
+    written.append(html)
     return written

@@ -66,9 +66,9 @@ class Identification:
     modal_channels: tuple[Channel, ...] = ()  # the channels of the modal analysis
 
     def best(self) -> tuple[int, int]:
-        """(case, rate) index of the verdict's hypothesis: (0, 0) when intact, else the most
-        probable one."""
-        if self.verdict.intact:
+        """(case, rate) index of the verdict's hypothesis: (0, 0) when intact or without
+        evidence, else the most probable one."""
+        if self.verdict.intact or self.verdict.no_evidence is not None:
             return 0, 0
         prob = self.posterior.probability
         ci, ri = np.unravel_index(int(np.argmax(prob)), prob.shape)
@@ -178,6 +178,13 @@ def identify(
     )
     # the map of what this measurement showed: the families its modes were matched to
     matched = result.matched_families()
+    if result.verdict.intact and not any(matched) and (modes or used is None):
+        # "intact" with no mode matched at the intact bridge: either nothing was extracted
+        # (no mode, no weight's response: the posterior is the prior) or the free decay's
+        # modes fit no family of the bridge (a wrong scale, unit or bridge) - no finding
+        why = _why_no_evidence(t, len(modes), qs, quasi_static)
+        result = replace(result, verdict=Verdict.without_evidence(why))
+        matched = result.matched_families()
     shown = tuple(f for f in matched if f is not None)
     strong = tuple(
         f for f, m in zip(matched, modes, strict=True) if f and m.energy_share >= SHAPE_SHARE
@@ -192,6 +199,8 @@ def identify(
         quasi_static=None if used is None else used.as_map(),
     )
     v = result.verdict
+    if v.no_evidence is not None:
+        return replace(result, design=design)
     split = ()
     if len(v.cases) > 1:
         passage = measurement_passage(measurement, tab.basis.scenario)
@@ -211,6 +220,23 @@ def identify(
             extra_cost=extra,
         )
     return replace(result, design=design, separating=split, pairs=two)
+
+
+def _why_no_evidence(t: NDArray, n_modes: int, qs: QuasiStaticEvidence | None, asked: bool) -> str:
+    """One sentence on what could not be extracted (no matched mode, no quasi-static)."""
+    span = f"the free decay ({t[0]:.3f}-{t[-1]:.3f} s)"
+    modal = (
+        f"no stable mode in {span}"
+        if n_modes == 0
+        else f"none of the {n_modes} stable modes of {span} matches a mode family of the bridge"
+    )
+    if not asked:
+        return f"{modal}, and the quasi-static features were not asked for (--modal-only)"
+    if n_modes:
+        return f"{modal} (check the channels' scale and units, and the bridge's scenario)"
+    if qs is None:
+        return f"{modal}, and no displacement or force channel covers the passage"
+    return f"{modal}, and the quasi-static features were dropped ({qs.rejected})"
 
 
 _PAIRS: dict[int, tuple[ModalTable, PairTable]] = {}

@@ -111,13 +111,13 @@ def identify(
         raise InputError("identify: give a MEASUREMENT file, or --design for the map")
     from railbridge.identify.api import identify as run_identify
     from railbridge.identify.measurement import read_measurement
-    from railbridge.identify.report import identification_lines, write_report
+    from railbridge.identify.report import REPORT_FILES, identification_lines, write_report
 
-    if out_dir is not None:
-        from railbridge.outputs import check_output_path
-
-        check_output_path(out_dir / "identification.md")
     meas = read_measurement(measurement)
+    if out_dir is not None:  # before any work: no report file may replace an input
+        from railbridge.outputs import check_output_names
+
+        check_output_names(out_dir, REPORT_FILES)
     result = run_identify(meas, sc, pairs=pairs, quasi_static=not modal_only)
     for line in identification_lines(result):
         click.echo(line)

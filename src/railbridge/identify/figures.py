@@ -38,7 +38,13 @@ def posterior_figure(ident, path: Path) -> Path:
     fig.colorbar(im, ax=ax0, label="probability")
     ci, ri = ident.best()
     f, z = tab.frequency_Hz[ci, ri], 100 * tab.damping_ratio[ci, ri]
-    label = "intact" if v.intact else f"#{post.cases[ci]} at {post.rates[ri]:.0%}"
+    label = (
+        "no evidence, shown intact"
+        if v.no_evidence is not None
+        else "intact"
+        if v.intact
+        else f"#{post.cases[ci]} at {post.rates[ri]:.0%}"
+    )
     ax1.scatter(f, z, marker="s", s=60, facecolors="none", edgecolors="C0", label=f"model, {label}")
     for fi, zi, name in zip(f, z, tab.families, strict=True):
         ax1.annotate(name, (fi, zi), textcoords="offset points", xytext=(4, 4), fontsize=7)

@@ -111,10 +111,19 @@ class Verdict:
     case_probability: dict[int, float] = field(default_factory=dict)  # of the damaged mass
     rate_map: float = 0.0
     rate_interval: tuple[float, float] = (0.0, 0.0)
+    #: Why the measurement says nothing (no stable mode and no usable response to the
+    #: train's weight); None when it carries evidence. Such a verdict is neither intact nor
+    #: damaged: the posterior is the prior, and "intact" would mislead an owner.
+    no_evidence: str | None = None
 
     @property
     def identified(self) -> bool:
         return not self.intact and len(self.cases) == 1
+
+    @classmethod
+    def without_evidence(cls, reason: str) -> Verdict:
+        """The verdict of a measurement from which no feature could be extracted."""
+        return cls(intact=False, p_intact=float("nan"), cases=(), no_evidence=reason)
 
 
 def _pair_cost(

@@ -33,6 +33,7 @@ from numpy.typing import NDArray
 
 from railbridge.errors import InputError
 from railbridge.identify.table import CHANNEL_VARIABLES, Channel
+from railbridge.outputs import note_input
 
 __all__ = ["MIN_FREE_DECAY_S", "Measurement", "read_measurement"]
 
@@ -42,6 +43,9 @@ MIN_FREE_DECAY_S = 1.0
 #: The free decay starts this long after the last axle leaves: the rail's last deflection
 #: under the leaving axle passes.
 SETTLE_S = 0.05
+#: What a measurement may say of its train: the scenario's own bounds (params.scenario).
+SPEED_RANGE_KM_PER_H = (1e-3, 600.0)
+N_CARS_RANGE = (1, 64)
 
 
 @dataclass(frozen=True)
@@ -120,10 +124,54 @@ def _channels_of(path: Path, ds: xr.Dataset) -> tuple[list[Channel], list[NDArra
                 continue  # not measured (variables of one file share the bearing dim)
             if not np.all(np.isfinite(row)):
                 raise InputError(f"{path}: {name}[{index}] holds NaN or inf; allowed: finite")
+            if np.ptp(row) == 0.0:  # a dead sensor: no mode, no weight's response
+                raise InputError(
+                    f"{path}: {name}[{index}] is constant ({row[0]:g}) over the record; "
+                    "allowed: a measured signal (leave a dead channel out of the file)"
+                )
             channels.append(Channel(name, index))
             rows.append(row)
             noise.append(sd)
     return channels, rows, noise
+
+
+def _number_attr(
+    path: Path, ds: xr.Dataset, name: str, kind: type, low: float, high: float, unit: str = ""
+) -> float | int:
+    """The dataset attribute ``name`` as one finite number of ``kind`` in [low, high]."""
+    value = np.asarray(ds.attrs[name]).ravel()  # a netCDF attr: 0-d or (1,)
+    shown = value.tolist()[0] if value.size == 1 else value.tolist()
+    what = "an integer" if kind is int else "a finite number"
+    if np.isfinite(low) or np.isfinite(high):
+        what += f" from {low:g} to {high:g}" + (f" {unit}" if unit else "")
+    ok_type = value.size == 1 and value.dtype.kind in ("iu" if kind is int else "iuf")
+    if not ok_type or not np.isfinite(shown) or not low <= shown <= high:
+        raise InputError(f"{path}: {name} = {shown!r}; allowed: {what}")
+    return kind(shown)
+
+
+def _check_timing(path: Path, t: NDArray, exit_s: float) -> None:
+    """The train leaves within the record and a free decay of :data:`MIN_FREE_DECAY_S`
+    follows: otherwise the features would be taken from the wrong part of the record."""
+    if not np.isfinite(exit_s):
+        raise InputError(f"{path}: train_exit_time_s = {exit_s!r}; allowed: a finite number")
+    if exit_s < t[0]:
+        raise InputError(
+            f"{path}: train_exit_time_s = {exit_s:g} s is before the record begins "
+            f"({t[0]:g} s); allowed: the time within the record when the last axle left"
+        )
+    if exit_s > t[-1]:
+        raise InputError(
+            f"{path}: train_exit_time_s = {exit_s:g} s is after the record ends ({t[-1]:g} s); "
+            "allowed: the time within the record when the last axle left"
+        )
+    free = t[-1] - exit_s - SETTLE_S
+    if free < MIN_FREE_DECAY_S:
+        raise InputError(
+            f"{path}: the record ends {max(free, 0.0):.2f} s after the train left "
+            f"(train_exit_time_s = {exit_s:g}); allowed: ≥ {MIN_FREE_DECAY_S:g} s of free "
+            "vibration (for a simulated one, run.run_out_time_s ≥ 2)"
+        )
 
 
 def read_measurement(path: str | Path) -> Measurement:
@@ -136,6 +184,7 @@ def read_measurement(path: str | Path) -> Measurement:
         than :data:`MIN_FREE_DECAY_S` — one line naming the file and what is allowed.
     """
     path = Path(path)
+    note_input(path)
     if not path.is_file():
         raise InputError(f"{path}: measurement file not found")
     try:
@@ -156,27 +205,17 @@ def read_measurement(path: str | Path) -> Measurement:
         )
     exit_s, speed, n_cars = _exit_from_scenario(path, ds)
     if "train_exit_time_s" in ds.attrs:
-        exit_s = float(ds.attrs["train_exit_time_s"])
+        exit_s = _number_attr(path, ds, "train_exit_time_s", float, -np.inf, np.inf, "s")
     if "train_speed_km_per_h" in ds.attrs:
-        speed = float(ds.attrs["train_speed_km_per_h"])
+        speed = _number_attr(path, ds, "train_speed_km_per_h", float, *SPEED_RANGE_KM_PER_H, "km/h")
     if "train_n_cars" in ds.attrs:
-        value = np.asarray(ds.attrs["train_n_cars"]).ravel()  # a netCDF attr: 0-d or (1,)
-        shown = value.tolist()[0] if value.size == 1 else value.tolist()
-        if value.size != 1 or value.dtype.kind not in "iu" or shown < 1:
-            raise InputError(f"{path}: train_n_cars = {shown!r}; allowed: an integer ≥ 1")
-        n_cars = int(shown)
+        n_cars = _number_attr(path, ds, "train_n_cars", int, *N_CARS_RANGE)
     if exit_s is None:
         raise InputError(
             f"{path}: when the train left the bridge is not given; allowed: the attribute "
             "train_exit_time_s (s) or a railbridge result's stored scenario"
         )
-    free = t[-1] - exit_s - SETTLE_S
-    if free < MIN_FREE_DECAY_S:
-        raise InputError(
-            f"{path}: the record ends {max(free, 0.0):.2f} s after the train left "
-            f"(train_exit_time_s = {exit_s:g}); allowed: ≥ {MIN_FREE_DECAY_S:g} s of free "
-            "vibration (for a simulated one, run.run_out_time_s ≥ 2)"
-        )
+    _check_timing(path, t, exit_s)
     ignored = tuple(str(v) for v in ds.data_vars if v not in CHANNEL_VARIABLES)
     return Measurement(
         path=path,

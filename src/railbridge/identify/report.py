@@ -14,6 +14,7 @@ from railbridge.identify.inverse import INTACT_BELOW
 from railbridge.identify.quasistatic import LOWPASS_HZ
 
 __all__ = [
+    "REPORT_FILES",
     "design_lines",
     "identification_json",
     "identification_lines",
@@ -71,7 +72,12 @@ def identification_lines(ident) -> list[str]:
         f"{speed:g} km/h."
     )
     lines.append("")
-    if v.intact:
+    if v.no_evidence is not None:
+        lines.append(
+            f"**Verdict: no evidence** — {v.no_evidence}. No finding on the bearings: neither "
+            "intact nor damaged."
+        )
+    elif v.intact:
         lines.append(
             f"**Verdict: intact** — P(no damage of {INTACT_BELOW:.0%} or more) = {v.p_intact:.3f}."
         )
@@ -156,8 +162,12 @@ def identification_json(ident) -> dict:
     return {
         "measurement": str(ident.measurement.path),
         "channels": [ch.label for ch in ident.measurement.channels],
+        "verdict": "no evidence"
+        if v.no_evidence is not None
+        else ("intact" if v.intact else "damaged"),
+        "no_evidence": v.no_evidence,
         "intact": v.intact,
-        "p_intact": v.p_intact,
+        "p_intact": None if v.no_evidence is not None else v.p_intact,
         "cases": list(v.cases),
         "case_probability": {str(k): p for k, p in v.case_probability.items()},
         "rate_map": v.rate_map,
@@ -198,6 +208,10 @@ def identification_json(ident) -> dict:
     }
 
 
+#: Every file :func:`write_report` may write into its folder.
+REPORT_FILES = ("identification.md", "identification.json", "posterior.png", "quasi_static.png")
+
+
 def write_report(ident, out_dir: Path) -> list[Path]:
     """identification.md, identification.json, posterior.png (and quasi_static.png when a
     displacement or force channel covers the passage) in ``out_dir``."""
@@ -205,9 +219,7 @@ def write_report(ident, out_dir: Path) -> list[Path]:
     from railbridge.outputs import atomic_path
 
     out_dir.mkdir(parents=True, exist_ok=True)
-    md, js, png = (
-        out_dir / n for n in ("identification.md", "identification.json", "posterior.png")
-    )
+    md, js, png, qs = (out_dir / n for n in REPORT_FILES)
     with atomic_path(md) as tmp:
         Path(tmp).write_text("\n".join([*identification_lines(ident), ""]), encoding="utf-8")
     with atomic_path(js) as tmp:
@@ -215,5 +227,5 @@ def write_report(ident, out_dir: Path) -> list[Path]:
     posterior_figure(ident, png)
     out = [md, js, png]
     if ident.quasi_static is not None and ident.quasi_static.used:
-        out.append(quasi_static_figure(ident, out_dir / "quasi_static.png"))
+        out.append(quasi_static_figure(ident, qs))
     return out

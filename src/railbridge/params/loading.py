@@ -21,6 +21,7 @@ import tomli_w
 from pydantic import ValidationError
 
 from railbridge.errors import InputError
+from railbridge.outputs import note_input
 from railbridge.params.scenario import Scenario
 
 __all__ = [
@@ -234,6 +235,7 @@ def _resolve_profile(merged: dict[str, Any], source: str, base_dir: Path | None)
     path = Path(irr["file"])
     if not path.is_absolute():
         path = (base_dir or Path.cwd()) / path
+    note_input(path)
     try:
         digest = hashlib.sha256(path.read_bytes()).hexdigest()
     except FileNotFoundError:
@@ -362,6 +364,7 @@ def read_toml(path: str | Path, kind: str) -> dict[str, Any]:
         Missing or unreadable file, or a TOML syntax error (one line naming the file).
     """
     path = Path(path)
+    note_input(path)
     try:
         text = path.read_text("utf-8")
     except FileNotFoundError:

@@ -24,6 +24,7 @@ import contextlib
 import json
 import logging
 import os
+import re
 import socket
 import time
 import tomllib
@@ -268,6 +269,7 @@ def dask_client(workers: int, scheduler: str | None):
         )
         client = Client(cluster)
     else:
+        _probe_scheduler(scheduler)
         try:
             client = Client(scheduler, timeout="15s")
         except (OSError, TimeoutError, ValueError) as exc:
@@ -280,6 +282,21 @@ def dask_client(workers: int, scheduler: str | None):
         client.close()
         if cluster is not None:
             cluster.close()
+
+
+def _probe_scheduler(address: str) -> None:
+    """Refuse at once a ``tcp://host:port`` where nothing listens: Dask's client would retry
+    for its whole timeout (15 s) before saying so. Other schemes go to the client as given."""
+    m = re.fullmatch(r"(?:tcp://)?(\[[^\]]+\]|[^:/\[\]]+):(\d+)", address.strip())
+    if m is None:
+        return
+    host, port = m.group(1).strip("[]"), int(m.group(2))
+    try:
+        socket.create_connection((host, port), timeout=5.0).close()
+    except ConnectionRefusedError as exc:
+        raise InputError(f"--scheduler {address}: cannot connect ({exc.strerror})") from None
+    except OSError:
+        return  # a slow or filtered network: the client's own timeout decides
 
 
 def _run_dask(

@@ -9,6 +9,7 @@ stays true. Every check here needs no time stepping: the refusals come before an
 from __future__ import annotations
 
 import functools
+import json
 import math
 import os
 import re
@@ -34,7 +35,7 @@ class Row:
     """One input or fault: how to set it up, the command, what must come out."""
 
     id: str
-    item: int  # issue 12 item
+    item: int | str  # issue 12 item, or "25.N": issue 25 item N
     what: str  # the input, as the doc shows it
     files: dict  # name -> TOML text (or the marks FIFO / SYMLINK:<target> / DIR / BYTES:<text>)
     args: tuple  # command line, {tmp} is the test folder
@@ -125,6 +126,54 @@ MATRIX = [
     Row("unreachable-scheduler", 10, "`study spd --scheduler` that is not there", {},
         ("study", "spd", "--cases", "3", "--rates", "0", "--scheduler", "tcp://127.0.0.1:9",
          "-o", "{tmp}/st"), 2, "--scheduler tcp://127.0.0.1:9: cannot connect"),
+    # issue 25: every command compares its outputs with all its inputs
+    Row("out-is-vehicle-file", "25.2", "`run s.toml -o v.toml`, v.toml the scenario's vehicle",
+        {"s.toml": _toml('[train]\nvehicle = "v.toml"\n'), "v.toml": "VEHICLE:seed_crh380b"},
+        ("run", "{tmp}/s.toml", "-o", "{tmp}/v.toml"), 2,
+        "would overwrite the input file"),
+    Row("out-is-profile", "25.2", "`run s.toml -o p.csv`, p.csv the scenario's profile",
+        {"s.toml": _toml('[irregularity]\nspectrum = "file"\nfile = "p.csv"\n'),
+         "p.csv": "PROFILE"},
+        ("run", "{tmp}/s.toml", "-o", "{tmp}/p.csv"), 2, "would overwrite the input file"),
+    Row("assess-report-is-input", "25.2", "`assess d/report.html -o d` (the scenario's name is "
+        "the report's)", {"d/report.html": _toml("")},
+        ("assess", "{tmp}/d/report.html", "-o", "{tmp}/d", "-q"), 2,
+        "the output would overwrite the input file"),
+    Row("identify-report-is-input", "25.2", "`identify d/identification.json -o d`",
+        {"d/identification.json": "MEAS:{}"},
+        ("identify", "{tmp}/d/identification.json", "-o", "{tmp}/d"), 2,
+        "the output would overwrite the input file"),
+    Row("from-empty-scenario", "25.3", "`run --from r.nc`, r.nc's stored scenario empty",
+        {"x.nc": "RESULT-SCENARIO:"}, ("run", "--from", "{tmp}/x.nc", "-o", "{tmp}/r.nc"), 2,
+        "its stored scenario is empty"),
+    Row("scenario-from-empty", "25.3", "`scenario from r.nc`, its stored scenario empty",
+        {"x.nc": "RESULT-SCENARIO:"}, ("scenario", "from", "{tmp}/x.nc"), 2,
+        "its stored scenario is empty"),
+    Row("identify-exit-before", "25.1", "`identify`, `train_exit_time_s = -1`",
+        {"m.nc": 'MEAS:{"train_exit_time_s": -1.0}'}, ("identify", "{tmp}/m.nc"), 2,
+        "train_exit_time_s = -1 s is before the record begins"),
+    Row("identify-exit-after", "25.10", "`identify`, `train_exit_time_s` after the record",
+        {"m.nc": 'MEAS:{"train_exit_time_s": 9.0}'}, ("identify", "{tmp}/m.nc"), 2,
+        "train_exit_time_s = 9 s is after the record ends"),
+    Row("identify-exit-nan", "25.4", "`identify`, `train_exit_time_s = NaN`",
+        {"m.nc": 'MEAS:{"train_exit_time_s": NaN}'}, ("identify", "{tmp}/m.nc"), 2,
+        "train_exit_time_s = nan; allowed: a finite number"),
+    Row("identify-speed-negative", "25.4", "`identify`, `train_speed_km_per_h = -1`",
+        {"m.nc": 'MEAS:{"train_speed_km_per_h": -1.0}'}, ("identify", "{tmp}/m.nc"), 2,
+        "train_speed_km_per_h = -1.0; allowed: a finite number from 0.001 to 600 km/h"),
+    Row("identify-speed-text", "25.4", "`identify`, `train_speed_km_per_h = \"fast\"`",
+        {"m.nc": 'MEAS:{"train_speed_km_per_h": "fast"}'}, ("identify", "{tmp}/m.nc"), 2,
+        "train_speed_km_per_h = 'fast'; allowed: a finite number"),
+    Row("identify-speed-5000", "25.4", "`identify`, `train_speed_km_per_h = 5000`",
+        {"m.nc": 'MEAS:{"train_speed_km_per_h": 5000.0}'}, ("identify", "{tmp}/m.nc"), 2,
+        "train_speed_km_per_h = 5000.0; allowed: a finite number from 0.001 to 600 km/h"),
+    Row("identify-cars-million", "25.4", "`identify`, `train_n_cars = 1e6`",
+        {"m.nc": 'MEAS:{"train_n_cars": 1000000}'}, ("identify", "{tmp}/m.nc"), 2,
+        "train_n_cars = 1000000; allowed: an integer from 1 to 64"),
+    Row("identify-zero-channel", "25.4", "`identify`, a channel of zeros",
+        {"m.nc": "MEAS-ZERO:bridge_midspan_vertical_acceleration"},
+        ("identify", "{tmp}/m.nc"), 2,
+        "bridge_midspan_vertical_acceleration[1] is constant (0) over the record"),
 ]  # fmt: skip
 
 _RATES = ",".join(f"{r / 125000:.7f}" for r in range(125000))  # 8 x 125,000 = 10**6 cases
@@ -147,9 +196,24 @@ def _tiny_result():
     )
 
 
+_MEASUREMENT = Path(__file__).resolve().parents[2] / "data" / "identify" / "case3_rate80.nc"
+
+
+def _measurement(path: Path, attrs: dict, zero: str | None = None) -> None:
+    """The committed measurement of case #3 at 80 %, with ``attrs`` set and ``zero`` zeroed."""
+    import xarray as xr
+
+    ds = xr.open_dataset(_MEASUREMENT, engine="h5netcdf").load()
+    ds.attrs.update(attrs)
+    if zero is not None:
+        ds[zero] = ds[zero] * 0.0
+    ds.to_netcdf(path, engine="h5netcdf")
+
+
 def _make(tmp: Path, files: dict) -> None:
     for name, text in files.items():
         path = tmp / name
+        path.parent.mkdir(parents=True, exist_ok=True)
         if text == "FIFO":
             os.mkfifo(path)
         elif text == "DIR":
@@ -162,6 +226,21 @@ def _make(tmp: Path, files: dict) -> None:
             _tiny_result().drop_vars(text.removeprefix("RESULT-WITHOUT:")).to_netcdf(
                 path, engine="h5netcdf"
             )
+        elif text.startswith("RESULT-SCENARIO:"):
+            ds = _tiny_result().copy()
+            ds.attrs["scenario"] = text.removeprefix("RESULT-SCENARIO:")
+            ds.to_netcdf(path, engine="h5netcdf")
+        elif text.startswith("VEHICLE:"):
+            from railbridge.vehicle.catalog import vehicle_show_text
+
+            path.write_text(vehicle_show_text(text.removeprefix("VEHICLE:")))
+        elif text == "PROFILE":  # 700 m of smooth rails, 0.25 m apart (the default's path)
+            rows = [f"{-300 + 0.25 * i:.2f},0.0,0.0" for i in range(2801)]
+            path.write_text("x_m,vertical_left_m,vertical_right_m\n" + "\n".join(rows) + "\n")
+        elif text.startswith("MEAS:"):
+            _measurement(path, json.loads(text.removeprefix("MEAS:")))
+        elif text.startswith("MEAS-ZERO:"):
+            _measurement(path, {}, zero=text.removeprefix("MEAS-ZERO:"))
         elif text == "NETCDF":
             import xarray as xr
 

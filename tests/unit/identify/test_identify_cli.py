@@ -5,6 +5,7 @@ and sensor noise unknown to the identification: docs/identify/make_measurements.
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 
 import numpy as np
@@ -139,8 +140,48 @@ def test_a_channel_of_nan_is_not_measured_and_the_train_is_read(tmp_path):
     assert m.n_cars == 2
     ds.attrs["train_n_cars"] = 0
     ds.to_netcdf(tmp_path / "bad.nc", engine="h5netcdf")
-    with pytest.raises(InputError, match="train_n_cars = 0; allowed: an integer ≥ 1"):
+    with pytest.raises(InputError, match="train_n_cars = 0; allowed: an integer from 1 to 64"):
         read_measurement(tmp_path / "bad.nc")
+
+
+@pytest.mark.parametrize(
+    ("attrs", "needle"),
+    [
+        ({"train_exit_time_s": -1.0}, "train_exit_time_s = -1 s is before the record begins"),
+        ({"train_exit_time_s": 9.0}, "train_exit_time_s = 9 s is after the record ends (2.999"),
+        ({"train_exit_time_s": np.nan}, "train_exit_time_s = nan; allowed: a finite number"),
+        ({"train_speed_km_per_h": -1.0}, "train_speed_km_per_h = -1.0; allowed: a finite"),
+        ({"train_speed_km_per_h": np.nan}, "train_speed_km_per_h = nan; allowed: a finite"),
+        ({"train_speed_km_per_h": "fast"}, "train_speed_km_per_h = 'fast'; allowed: a finite"),
+        ({"train_speed_km_per_h": 5000.0}, "= 5000.0; allowed: a finite number from 0.001 to 600"),
+        ({"train_n_cars": 1_000_000}, "train_n_cars = 1000000; allowed: an integer from 1 to 64"),
+        ({"train_n_cars": 2.5}, "train_n_cars = 2.5; allowed: an integer from 1 to 64"),
+    ],
+)
+def test_a_measurements_train_attributes_are_refused_in_one_line(tmp_path, attrs, needle):
+    """Issue 25 items 1, 4 and 10: bad timing, speed and train length of the measured train."""
+    t = np.arange(0.0, 3.0, 1e-3)
+    y = np.exp(-t) * np.sin(2 * np.pi * 5.2 * t)
+    ds = xr.Dataset(
+        {"bridge_midspan_vertical_acceleration": (("span", "time"), y[None])},
+        coords={"time": t, "span": [1]},
+        attrs={"train_exit_time_s": 0.5, **attrs},
+    )
+    ds.to_netcdf(tmp_path / "m.nc", engine="h5netcdf")
+    with pytest.raises(InputError, match=re.escape(needle)):
+        read_measurement(tmp_path / "m.nc")
+
+
+def test_a_constant_channel_is_refused(tmp_path):
+    t = np.arange(0.0, 3.0, 1e-3)
+    ds = xr.Dataset(
+        {"bridge_midspan_vertical_acceleration": (("span", "time"), np.zeros((1, t.size)))},
+        coords={"time": t, "span": [1]},
+        attrs={"train_exit_time_s": 0.5},
+    )
+    ds.to_netcdf(tmp_path / "m.nc", engine="h5netcdf")
+    with pytest.raises(InputError, match=r"\[1\] is constant \(0\) over the record"):
+        read_measurement(tmp_path / "m.nc")
 
 
 def test_displacements_beside_accelerometers_stay_out_of_the_modal_analysis():
@@ -168,3 +209,19 @@ def test_the_pair_table_is_built_once_per_table(monkeypatch):
     assert api._pairs_of(a) is first and len(built) == 1
     api._pairs_of(b)
     assert len(built) == 2
+
+
+@pytest.mark.slow
+def test_a_measurement_without_evidence_is_not_called_intact(tmp_path):
+    """Issue 25 item 1: case #3 at 80 % with its vertical accelerometer scaled by 1e30 (a unit
+    or scale error) gave "Verdict: intact"; its free decay's modes match no mode family of
+    the bridge, so the verdict is "no evidence" — exit 0, and the JSON says so too."""
+    ds = xr.open_dataset(DATA / "case3_rate80.nc", engine="h5netcdf").load()
+    ds["bridge_midspan_vertical_acceleration"] = ds.bridge_midspan_vertical_acceleration * 1e30
+    ds.to_netcdf(tmp_path / "scaled.nc", engine="h5netcdf")
+    r = CliRunner().invoke(main, ["identify", str(tmp_path / "scaled.nc"), "-o", str(tmp_path)])
+    assert r.exit_code == 0, r.output
+    assert "**Verdict: no evidence**" in r.stdout and "Verdict: intact" not in r.stdout
+    report = json.loads((tmp_path / "identification.json").read_text("utf-8"))
+    assert report["verdict"] == "no evidence" and report["intact"] is False
+    assert report["p_intact"] is None and "matches a mode family" in report["no_evidence"]
