@@ -37,7 +37,7 @@ def lower_bounds(pyproject: dict) -> dict[str, str]:
         low = re.search(r">=\s*([0-9][^,\s]*)", spec)
         if low is None:
             raise SystemExit(f"{requirement!r} has no >= lower bound: declare one")
-        bounds[name.lower()] = low.group(1)
+        bounds[name.lower().replace("_", "-")] = low.group(1)
     return bounds
 
 
@@ -63,7 +63,11 @@ def main(pytest_args: list[str]) -> int:
             return install.returncode
         frozen = subprocess.run([python, "-m", "pip", "list", "--format=freeze"],
                                 capture_output=True, text=True, check=True).stdout  # fmt: skip
-        chosen = dict(line.lower().split("==", 1) for line in frozen.splitlines() if "==" in line)
+        chosen = dict(
+            line.lower().replace("_", "-").split("==", 1)
+            for line in frozen.splitlines()
+            if "==" in line
+        )
         print("installed:", ", ".join(f"{n}=={chosen.get(n, '?')}" for n in bounds), flush=True)
         print("beside them:", ", ".join(f"{n}=={chosen[n]}" for n in ("pandas", "llvmlite",
               "pydantic-core") if n in chosen), flush=True)  # fmt: skip

@@ -118,8 +118,60 @@ _OUT_DIR = click.option(
 )
 
 
+class _LazyGroup(RailbridgeGroup):
+    """The top-level group: the feature commands (study, assess, identify) are imported when
+    they are run, not when the command line starts, so that ``railbridge --help`` and the
+    light commands answer at once. Their one-line help is given here, checked against each
+    command's own by tests/unit/cli/test_cli.py."""
+
+    #: name -> (module, attribute, one-line help)
+    lazy: typing.ClassVar[dict[str, tuple[str, str, str]]] = {
+        "study": (
+            "railbridge.study.cli",
+            "study",
+            "Parameter studies: single- and multi-point bearing damage sweeps (seed §5).",
+        ),
+        "assess": (
+            "railbridge.assess.cli",
+            "assess",
+            "EN 1991-2 dynamic analysis of SCENARIO's bridge (default: the built-in case).",
+        ),
+        "identify": (
+            "railbridge.identify.cli",
+            "identify",
+            "Identify a bearing damage from MEASUREMENT (a NetCDF file of result variables).",
+        ),
+    }
+
+    def list_commands(self, ctx: click.Context) -> list[str]:
+        return sorted({*super().list_commands(ctx), *self.lazy})
+
+    def get_command(self, ctx: click.Context, name: str) -> click.Command | None:
+        if name in self.lazy and name not in self.commands:
+            import importlib
+
+            module, attribute, _ = self.lazy[name]
+            self.add_command(getattr(importlib.import_module(module), attribute), name)
+        return super().get_command(ctx, name)
+
+    def format_commands(self, ctx: click.Context, formatter: click.HelpFormatter) -> None:
+        rows = []
+        for name in self.list_commands(ctx):
+            limit = formatter.width - 6 - len(name)  # as click's own help listing
+            if name in self.lazy and name not in self.commands:
+                stand_in = click.Command(name, help=self.lazy[name][2])  # shortened alike
+                rows.append((name, stand_in.get_short_help_str(limit)))
+            else:
+                cmd = self.get_command(ctx, name)
+                if cmd is not None and not cmd.hidden:
+                    rows.append((name, cmd.get_short_help_str(limit)))
+        if rows:
+            with formatter.section("Commands"):
+                formatter.write_dl(rows)
+
+
 @click.group(
-    name="railbridge", cls=RailbridgeGroup, context_settings={"help_option_names": ["-h", "--help"]}
+    name="railbridge", cls=_LazyGroup, context_settings={"help_option_names": ["-h", "--help"]}
 )
 @click.version_option(__version__, prog_name="railbridge")
 def main() -> None:
@@ -181,6 +233,25 @@ def _preflight(sc: Any, source: Path | None, max_memory: float | None) -> Any:
         raise InputError(f"{source or '<built-in default>'}: {exc}") from None
 
 
+def _train_summary(sc: Any) -> str:
+    """``8 x full``, or the name of a train of axle loads (HSLM-A, a file), whose length is
+    its own and not ``n_cars``."""
+    from railbridge.vehicle.catalog import vehicle_kind
+
+    vehicle = sc.train.vehicle
+    if sc.train.model.value == "moving_force" and vehicle_kind(vehicle) == "moving_force":
+        name = vehicle if isinstance(vehicle, str) else getattr(vehicle, "name", "from a file")
+        return f"the moving-force train {name}"
+    return f"{sc.train.n_cars} x {sc.train.model.value}"
+
+
+def _percent(rate: float) -> str:
+    """A damage rate in %, rounded down to 0.1 %: 0.999999 is 99.9 %, never 100 %."""
+    import math
+
+    return f"{math.floor(rate * 1000) / 10:g}%"
+
+
 def _announce_compilation() -> None:
     """One line before a first run after an install, while numba compiles the kernels."""
     from railbridge.kernel_cache import cold_kernel_sources
@@ -221,13 +292,9 @@ def run(
     quiet: bool,
 ) -> None:
     """Run the coupled train-track-bridge simulation of SCENARIO (default: built-in case)."""
-    from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
-
-    from railbridge.indicators import indicator_table
+    # the light imports first: a bad scenario is refused before the solver is imported
     from railbridge.outputs import atomic_path, check_output_path
     from railbridge.params import load_scenario
-    from railbridge.results import write_result
-    from railbridge.solver.run import run_scenario
 
     if from_result is not None and scenario is not None:
         raise InputError("give SCENARIO or --from RESULT, not both")
@@ -235,11 +302,17 @@ def run(
     sc = _stored_scenario(from_result) if from_result is not None else load_scenario(scenario)
     scenario = scenario or from_result
     estimate = _preflight(sc, scenario, max_memory)
+    from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
+
+    from railbridge.indicators import indicator_table
+    from railbridge.results import write_result
+    from railbridge.solver.run import run_scenario
+
     click.echo(
-        f"scenario {scenario or '<built-in default>'}: {sc.train.n_cars} x "
-        f"{sc.train.model.value} at {sc.train.speed_km_per_h:g} km/h, track "
-        f"{sc.track.model.value}, {sc.bridge.n_spans} span(s), damage: "
-        + (", ".join(f"#{d.case} {d.rate:.0%}" for d in sc.damage) or "none"),
+        f"scenario {scenario or '<built-in default>'}: {_train_summary(sc)} at "
+        f"{sc.train.speed_km_per_h:g} km/h, track {sc.track.model.value}, "
+        f"{sc.bridge.n_spans} span(s), damage: "
+        + (", ".join(f"#{d.case} {_percent(d.rate)}" for d in sc.damage) or "none"),
         err=True,
     )
     if estimate.plan.n_steps > _LONG_RUN_STEPS:
@@ -267,6 +340,8 @@ def run(
         ds = run_scenario(sc, progress=progress, max_memory_bytes=max_memory)
         write_result(ds, tmp, atomic=False)
     click.echo(indicator_table(ds))
+    for warning in filter(None, ds.attrs.get("validity_warnings", "").split("\n")):
+        click.echo(f"warning: {warning}", err=True)
     click.echo(f"wrote {output}")
 
 
@@ -438,7 +513,29 @@ def scenario_check(path: Path, max_memory: float | None) -> None:
     click.echo(f"{path}: ok: {_describe_estimate(estimate)}", err=True)
 
 
-@main.group()
+class _BearingGroup(click.Group):
+    """``railbridge bearing``: its studies' options come from their setup records, which
+    import the studies; they are registered when the group is used, not at start-up."""
+
+    _registered = False
+
+    def _register(self) -> None:
+        if not self._registered:
+            type(self)._registered = True
+            _register_loop()
+            _register_impact()
+            _register_compare()
+
+    def list_commands(self, ctx: click.Context) -> list[str]:
+        self._register()
+        return super().list_commands(ctx)
+
+    def get_command(self, ctx: click.Context, name: str) -> click.Command | None:
+        self._register()
+        return super().get_command(ctx, name)
+
+
+@main.group(cls=_BearingGroup)
 def bearing() -> None:
     """Bearing-model studies of the seed paper, §2-3."""
 
@@ -555,38 +652,6 @@ def _register_compare() -> None:
             plot_compare_peaks(ds, out_dir),
         ]
         click.echo("wrote " + ", ".join(str(p) for p in paths))
-
-
-_register_loop()
-_register_impact()
-_register_compare()
-
-
-def _register_study() -> None:
-    from railbridge.study.cli import study
-
-    main.add_command(study)
-
-
-_register_study()
-
-
-def _register_assess() -> None:
-    from railbridge.assess.cli import assess
-
-    main.add_command(assess)
-
-
-_register_assess()
-
-
-def _register_identify() -> None:
-    from railbridge.identify.cli import identify
-
-    main.add_command(identify)
-
-
-_register_identify()
 
 
 @main.group()

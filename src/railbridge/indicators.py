@@ -44,6 +44,7 @@ __all__ = [
     "indicator_table",
     "summarise",
     "verdict_attrs",
+    "without_not_produced",
 ]
 
 
@@ -337,6 +338,22 @@ def case_verdicts(
         else:
             value = float(ds[ind.name]) * ind.display_scale
             out[ind.name] = (limit, "pass" if value <= limit else "fail")
+    return out
+
+
+def without_not_produced(ds: xr.Dataset, train_model: str) -> xr.Dataset:
+    """``ds`` with every indicator the train model cannot produce (:data:`NOT_PRODUCED`) set
+    to NaN: its history holds zeros (or round-off), and a stored 0 would read as a value."""
+    names = [n for n in NOT_PRODUCED.get(train_model, ()) if n in ds]
+    if not names:
+        return ds
+    out = ds.copy()
+    for name in names:
+        attrs = {
+            **ds[name].attrs,
+            "comment": f"not produced by train.model = {train_model!r} (n/a): NaN",
+        }
+        out[name] = xr.DataArray(np.nan, attrs=attrs)
     return out
 
 

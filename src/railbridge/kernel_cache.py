@@ -5,9 +5,9 @@ their first use after an install and are loaded from numba's cache afterwards. A
 spends those seconds before its progress bar appears; the command line says so in one line
 (:func:`cold_kernel_sources`), so that a newcomer does not take the pause for a hang.
 
-This reads files only and imports neither numba nor the kernels: the answer must come before
-the kernels' modules are imported, since ``numba.vectorize`` with signatures compiles at
-import. It looks where numba's cache locators put index files (``<module>.<function>-<line>
+This reads files only and imports neither numba nor the kernels, so that the answer comes
+before anything compiles (a ``numba.vectorize`` with signatures compiles when it is made). It
+looks where numba's cache locators put index files (``<module>.<function>-<line>
 .pyXY.nbi``): ``$NUMBA_CACHE_DIR``, the ``__pycache__`` beside the source, and the user-wide
 cache folder, and counts an index as fresh when it is newer than its source and was written by
 the installed numba. That is a heuristic about numba's layout, not its API: at worst the line

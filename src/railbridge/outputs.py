@@ -40,6 +40,7 @@ __all__ = [
     "command_inputs",
     "input_scope",
     "note_input",
+    "pid_alive",
     "prepare_out_dir",
     "remove_stale_temporaries",
     "write_csv",
@@ -174,7 +175,8 @@ def prepare_out_dir(path: str | Path) -> Path:
     return path
 
 
-def _pid_alive(pid: int) -> bool:
+def pid_alive(pid: int) -> bool:
+    """Whether a process of this id runs on this host (any user's)."""
     try:
         os.kill(pid, 0)
     except ProcessLookupError:
@@ -195,7 +197,7 @@ def remove_stale_temporaries(path: str | Path) -> list[Path]:
     with contextlib.suppress(OSError):
         for entry in os.scandir(path.parent if str(path.parent) else "."):
             m = pattern.match(entry.name)
-            if m and entry.is_file(follow_symlinks=False) and not _pid_alive(int(m.group(1))):
+            if m and entry.is_file(follow_symlinks=False) and not pid_alive(int(m.group(1))):
                 with contextlib.suppress(OSError):
                     os.unlink(entry.path)
                     removed.append(Path(entry.path))

@@ -35,6 +35,8 @@ from railbridge.params.scenario import Scenario
 __all__ = [
     "DECK_FILTER_ORDER",
     "FLIGHT_FRACTION",
+    "FLIGHT_SHARE_WARNING",
+    "OVERLOAD_WARNING",
     "REQUIRED_SUMMARIES",
     "REQUIRED_VARIABLES",
     "DeckBand",
@@ -48,6 +50,7 @@ __all__ = [
     "make_result",
     "read_result",
     "schema_problems",
+    "validity_warnings",
     "write_result",
 ]
 
@@ -99,6 +102,48 @@ REQUIRED_VARIABLES: dict[str, tuple[tuple[str, ...], str, str]] = {
 
 #: Q/P is reported only where the wheel load is at least this fraction of its static value.
 FLIGHT_FRACTION = 0.05
+#: A run is flagged as outside the model's validity when a wheel is in flight (P below
+#: FLIGHT_FRACTION P0) for more than this share of the record: the contact law has no
+#: flange climbing or re-railing, and every running-safety limit is far exceeded by then.
+FLIGHT_SHARE_WARNING = 0.10
+#: ... or when a wheel-rail force exceeds this multiple of the static wheel load: beyond the
+#: dynamic factors track and vehicles are designed for (≈ 1.5-2.5), where the linear track,
+#: the Hertz law of small contact patches and the linearised wheel-rail geometry are
+#: stretched past what they were verified for.
+OVERLOAD_WARNING = 4.0
+
+
+def validity_warnings(ds: xr.Dataset) -> tuple[str, ...]:
+    """Sentences saying where a result leaves the model's validity (none: empty).
+
+    Checks the wheel loads against :data:`FLIGHT_SHARE_WARNING` and
+    :data:`OVERLOAD_WARNING`; the result holds the numbers either way.
+    """
+    if "wheel_rail_vertical_force" not in ds or "static_wheel_load" not in ds:
+        return ()
+    p = np.asarray(ds["wheel_rail_vertical_force"].values, dtype=float)
+    p0 = np.asarray(ds["static_wheel_load"].values, dtype=float)[:, None]
+    if p.size == 0 or not np.all(p0 > 0.0):
+        return ()
+    labels = [str(w) for w in ds["wheel"].values]
+    out = []
+    flight = np.mean(p < FLIGHT_FRACTION * p0, axis=1)
+    worst = int(np.argmax(flight))
+    if flight[worst] > FLIGHT_SHARE_WARNING:
+        out.append(
+            f"wheel {labels[worst]} is in flight for {flight[worst]:.0%} of the record (more "
+            f"than {FLIGHT_SHARE_WARNING:.0%}): outside the contact model's validity"
+        )
+    ratio = np.max(p / p0, axis=1)
+    worst = int(np.argmax(ratio))
+    if ratio[worst] > OVERLOAD_WARNING:
+        out.append(
+            f"wheel {labels[worst]} carries {ratio[worst]:.1f} times its static load (more "
+            f"than {OVERLOAD_WARNING:g}): outside the verified range of the track and contact "
+            "models"
+        )
+    return tuple(out)
+
 
 #: The summaries every result must hold (DESIGN §5); all summaries come from the indicator
 #: registry :data:`railbridge.indicators.INDICATORS`.

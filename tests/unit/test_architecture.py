@@ -42,6 +42,7 @@ LAYERS = {
     "assess": 7,  # the design assessment: the fast modal path, sweeps, EN checks, report
     "identify": 7,  # bearing damage identification: modal forward model, OMA, posterior
     "cli": 8,
+    "entry": 9,  # the console script: signal handlers, then the command line
 }
 #: Same-layer imports that are allowed: the indicator registry uses the gravity constant.
 SAME_LAYER_ALLOWED = {("indicators", "indices")}

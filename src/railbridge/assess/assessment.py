@@ -40,7 +40,7 @@ from railbridge.params import scenario_from_dict, scenario_to_toml
 from railbridge.params.scenario import Scenario, TrackModel, TrainModel
 from railbridge.solver.trains import TRAIN_MODELS
 from railbridge.study.plan import code_fingerprint
-from railbridge.vehicle.catalog import vehicle_kind
+from railbridge.vehicle.catalog import LIBRARY_NAMES, vehicle_kind
 from railbridge.vehicle.simple import HSLM_A
 
 __all__ = [
@@ -349,7 +349,14 @@ def run_assessment(
     trains = {}
     for label in opts.trains:
         sc = train_scenario(base, label)
-        if vehicle_kind(sc.train.vehicle) not in ("moving_force", "full"):
+        kind = vehicle_kind(sc.train.vehicle)
+        if kind is None:
+            names = [n for n, k in LIBRARY_NAMES.items() if k in ("moving_force", "full")]
+            raise InputError(
+                f"--trains {label}: no such train; allowed: {', '.join(names)}, or a vehicle "
+                "file (.toml)"
+            )
+        if kind not in ("moving_force", "full"):
             raise InputError(
                 f"--trains {label}: a sprung mass is not a train of axle loads; allowed: "
                 "HSLM-A names, full vehicles, moving-force vehicle files"

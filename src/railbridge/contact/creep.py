@@ -22,6 +22,8 @@ Kalker coefficients: the table of verification.md §3 (Kalker 1990, Table E.3) f
 
 from __future__ import annotations
 
+import functools
+
 import numba
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -133,12 +135,18 @@ def _she(x: float) -> float:
 
 #: :func:`she_factor` of one value, compiled, for the compiled contact kernels.
 she_ratio = numba.njit(cache=True)(_she)
-_she_ufunc = numba.vectorize(["float64(float64)"], cache=True)(_she)
+
+
+@functools.cache
+def _she_ufunc() -> np.ufunc:
+    # built on first use: a vectorize with signatures compiles (or loads) when it is made,
+    # which at import would cost every command ≈ 0.5 s
+    return numba.vectorize(["float64(float64)"], cache=True)(_she)
 
 
 def she_factor(x: ArrayLike) -> NDArray:
     """Shen–Hedrick–Elkins saturated ratio F'/(μN) as a function of x = F/(μN) ≥ 0."""
-    return np.asarray(_she_ufunc(np.asarray(x, dtype=float)))
+    return np.asarray(_she_ufunc()(np.asarray(x, dtype=float)))
 
 
 def saturate_she(

@@ -21,6 +21,7 @@ the direction of the smaller curvature), m = [2E(e)/(π(1 − e²))]^{1/3}, n = 
 
 from __future__ import annotations
 
+import functools
 from enum import StrEnum
 
 import numba
@@ -65,13 +66,18 @@ def _hertz(compression_m: float, contact_constant: float) -> float:
 
 #: :func:`hertz_force` of one wheel, compiled, for the compiled contact kernels.
 hertz_point = numba.njit(cache=True)(_hertz)
-_hertz_ufunc = numba.vectorize(["float64(float64, float64)"], cache=True)(_hertz)
+
+
+@functools.cache
+def _hertz_ufunc() -> np.ufunc:
+    # built on first use, not at import (see railbridge.contact.creep._she_ufunc)
+    return numba.vectorize(["float64(float64, float64)"], cache=True)(_hertz)
 
 
 def hertz_force(compression_m: ArrayLike, contact_constant: ArrayLike) -> NDArray:
     """Normal force P = (δ/G)^{3/2} for δ > 0, zero when the wheel lifts off."""
     return np.asarray(
-        _hertz_ufunc(np.asarray(compression_m, dtype=float), np.asarray(contact_constant, float))
+        _hertz_ufunc()(np.asarray(compression_m, dtype=float), np.asarray(contact_constant, float))
     )
 
 

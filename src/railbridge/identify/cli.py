@@ -102,6 +102,11 @@ def identify(
     """
     from railbridge.params import load_scenario
 
+    if design and measurement is not None:
+        raise InputError(
+            "identify: give MEASUREMENT or --design, not both (a measurement's report has the "
+            "map of its own channels; --design maps the channels of --channels)"
+        )
     sc = load_scenario(scenario_path)
     if design:
         for line in _design(sc, channels, noise_ratio, None):

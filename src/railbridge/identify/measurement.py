@@ -109,9 +109,15 @@ def _channels_of(path: Path, ds: xr.Dataset) -> tuple[list[Channel], list[NDArra
             raise InputError(
                 f"{path}: {name} has dims {var.dims}; allowed: (span, time) or (bearing, time)"
             )
-        sd = float(var.attrs.get("noise_sd", np.nan))
+        if var.dtype.kind not in "iuf":  # text, dates, booleans: not a sensor's signal
+            raise InputError(f"{path}: {name} holds {var.dtype} values; allowed: numbers")
+        try:
+            sd = float(var.attrs.get("noise_sd", np.nan))
+        except (TypeError, ValueError):
+            sd = -1.0  # refused just below, with the value shown
         if not (np.isnan(sd) or sd >= 0.0):
-            raise InputError(f"{path}: {name}.noise_sd = {sd!r}; allowed: a number ≥ 0")
+            shown = var.attrs.get("noise_sd")
+            raise InputError(f"{path}: {name}.noise_sd = {shown!r}; allowed: a number ≥ 0")
         dim = var.dims[0]
         if dim not in ("span", "bearing"):
             raise InputError(

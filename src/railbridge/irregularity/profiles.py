@@ -47,6 +47,13 @@ __all__ = ["PROFILE_COLUMNS", "Profile", "defect_components", "read_profile"]
 
 PROFILE_COLUMNS = ("vertical_left_m", "vertical_right_m", "lateral_left_m", "lateral_right_m")
 _MAX_ROWS = 10_000_000
+#: Largest |rail displacement| a profile may give. Track geometry on a high-speed line stays
+#: within a few mm (random irregularity) to a few cm (the worst isolated defects the
+#: maintenance standards still tolerate before closing a line, e.g. EN 13848-5's
+#: immediate-action limits); beyond 5 cm the model's wheel-rail geometry, linearised about
+#: the nominal contact with the flange clearance of a few mm laterally, no longer holds,
+#: and a value that large is far more likely a unit error (mm given as m) than a track.
+MAX_AMPLITUDE_M = 0.05
 
 
 @dataclass(frozen=True)
@@ -86,7 +93,7 @@ def read_profile(path: str | Path) -> Profile:
     """
     path = Path(path)
     try:
-        with path.open(newline="", encoding="utf-8") as fh:
+        with path.open(newline="", encoding="utf-8-sig") as fh:
             reader = csv.reader(fh)
             header = [h.strip() for h in next(reader, [])]
             rows = [row for row in reader if row and any(c.strip() for c in row)]
@@ -127,6 +134,13 @@ def read_profile(path: str | Path) -> Profile:
             f"{path}: row {bad + 3}, x_m = {x[bad + 1]:g} after {x[bad]:g}; allowed: strictly "
             "increasing x_m"
         )
+    for j, name in enumerate(header):
+        worst = int(np.argmax(np.abs(data[:, j])))
+        if name != "x_m" and abs(data[worst, j]) > MAX_AMPLITUDE_M:
+            raise InputError(
+                f"{path}: row {worst + 2}, {name} = {data[worst, j]:g} m; allowed: within "
+                f"±{MAX_AMPLITUDE_M:g} m (a rail profile in metres; see MAX_AMPLITUDE_M)"
+            )
     rails = {
         name: data[:, header.index(name)] if name in header else np.zeros(x.size)
         for name in PROFILE_COLUMNS

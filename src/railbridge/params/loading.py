@@ -223,6 +223,39 @@ def _vehicle_value(vehicle: Any, source: str, base_dir: Path | None, key: str) -
     return spec.model_dump(mode="json")
 
 
+#: Largest profile CSV: 5 columns of ≤ 24 characters in each of 10 million rows (the row
+#: limit of :func:`railbridge.irregularity.profiles.read_profile`) take ≈ 1.2 GB; a file
+#: over 1.5 GiB cannot be a profile and is refused before it is read.
+MAX_PROFILE_BYTES = 3 * 2**29
+#: The header line must come within this many bytes.
+_MAX_HEADER_BYTES = 4096
+
+
+def _check_profile_head(path: Path) -> None:
+    """Refuse, before reading it, a profile file too large to be one or whose first line is
+    not a CSV header of text (a binary file, a file of NULs)."""
+    size = path.stat().st_size
+    if size > MAX_PROFILE_BYTES:
+        raise InputError(
+            f"{path}: the profile file has {size:,} bytes; allowed: at most "
+            f"{MAX_PROFILE_BYTES:,} (10 million rows)"
+        )
+    with path.open("rb") as fh:
+        head = fh.readline(_MAX_HEADER_BYTES)
+    try:
+        text = head.decode("utf-8-sig")
+    except UnicodeDecodeError:
+        text = None
+    if text is not None and ("\x00" in text or (len(head) == _MAX_HEADER_BYTES)):
+        text = None  # NUL bytes, or no line end within 4 KiB: not a CSV header line
+    if text is None:
+        raise InputError(
+            f"{path}: the first line is not a profile header (binary, not UTF-8, or longer "
+            f"than {_MAX_HEADER_BYTES} bytes); allowed: a CSV header x_m,<columns> "
+            "(docs/scenario.md, irregularity.file)"
+        )
+
+
 def _resolve_profile(merged: dict[str, Any], source: str, base_dir: Path | None) -> None:
     """Make ``[irregularity] file`` absolute and record its sha256 (``file_sha256``).
 
@@ -237,7 +270,9 @@ def _resolve_profile(merged: dict[str, Any], source: str, base_dir: Path | None)
         path = (base_dir or Path.cwd()) / path
     note_input(path)
     try:
-        digest = hashlib.sha256(path.read_bytes()).hexdigest()
+        _check_profile_head(path)
+        with path.open("rb") as fh:  # in chunks: a large file is not held in memory
+            digest = hashlib.file_digest(fh, "sha256").hexdigest()
     except FileNotFoundError:
         raise InputError(
             f"{source}: irregularity.file = {irr['file']!r}: profile file {path} not found"
@@ -366,7 +401,8 @@ def read_toml(path: str | Path, kind: str) -> dict[str, Any]:
     path = Path(path)
     note_input(path)
     try:
-        text = path.read_text("utf-8")
+        # utf-8-sig: a byte-order mark (as some Windows editors write) is dropped, not parsed
+        text = path.read_text("utf-8-sig")
     except FileNotFoundError:
         raise InputError(f"{path}: {kind} file not found") from None
     except (OSError, UnicodeDecodeError) as exc:

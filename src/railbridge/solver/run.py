@@ -20,11 +20,11 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
-from railbridge.indicators import verdict_attrs
+from railbridge.indicators import verdict_attrs, without_not_produced
 from railbridge.irregularity.build import track_irregularity
 from railbridge.irregularity.samples import IrregularitySample
 from railbridge.params.scenario import Scenario
-from railbridge.results import assemble_result
+from railbridge.results import assemble_result, validity_warnings
 from railbridge.solver.preflight import RunPlan, irregularity_path, plan_run, preflight
 from railbridge.solver.structural import StructuralNewmark
 from railbridge.solver.track_lines import track_geometry
@@ -152,9 +152,12 @@ def run_scenario(
     history = model.simulate(train, context)
     result = assemble_result(history, structure, scenario, plan.decimate)
     result = _with_passage_times(result, structure, plan, train.axle_offsets_m, scenario)
+    result = without_not_produced(result, scenario.train.model.value)
     result.attrs.update(
         verdict_attrs(result, scenario.track.model.value, scenario.train.model.value)
     )
+    # where the run leaves the model's validity, said in the result and by the command line
+    result.attrs["validity_warnings"] = "\n".join(validity_warnings(result))
     return result
 
 

@@ -40,6 +40,7 @@ from railbridge.errors import InputError
 from railbridge.outputs import atomic_path, prepare_out_dir
 from railbridge.params import scenario_from_dict
 from railbridge.results import write_result
+from railbridge.study.lock import claim, claim_path, holder, release
 from railbridge.study.plan import StudyPlan, code_fingerprint
 
 __all__ = [
@@ -212,6 +213,12 @@ class _Recorder:
         self.outcomes[digest] = CaseOutcome(digest, "cached")
         self._append_log(self.outcomes[digest])
 
+    def failed_elsewhere(self, digest: str, error: str) -> None:
+        """A case another process claimed and failed (its ``<hash>.failed`` text)."""
+        self.outcomes[digest] = CaseOutcome(digest, "failed", error=error)
+        self._append_log(self.outcomes[digest])
+        self.on_done(digest)
+
     def invalid(self, digest: str, reason: str) -> None:
         """Log a cached file that failed its check (it was moved aside; it is recomputed)."""
         self._append_log(CaseOutcome(digest, "invalid", error=reason))
@@ -234,15 +241,71 @@ class _Recorder:
             outcome = CaseOutcome(digest, "failed", run.wall_s, str(payload), run.worker)
         self.outcomes[digest] = outcome
         self._append_log(outcome)
+        release(self.cases_dir, digest)
         self.on_done(digest)
 
 
-def _run_serial(plan: StudyPlan, todo: Iterable[str], rec: _Recorder) -> None:
+def _run_serial(plan: StudyPlan, todo: Iterable[str], rec: _Recorder) -> list[str]:
+    """Compute the cases one by one, each claimed just before (so that two serial studies
+    share the work); return those another process holds."""
+    held = []
     for digest in todo:
+        state = _claim(rec, digest)
+        if state != "mine":
+            if state == "held":
+                held.append(digest)
+            continue
         rec.finished(
             digest,
             compute_case(plan.case_for(digest).scenario_toml, __version__, code_fingerprint()),
         )
+    return held
+
+
+def _claim(rec: _Recorder, digest: str) -> str:
+    """Claim a case to compute: "mine"; "held" when another process holds it; "done" when
+    another process has written its result since the study was planned (then read here)."""
+    if not claim(rec.cases_dir, digest):
+        return "held"
+    path = case_path(rec.cases_dir, digest)
+    if path.exists() and check_cached_case(path, digest) is None:
+        release(rec.cases_dir, digest)
+        rec.cached(digest)
+        rec.on_done(digest)
+        return "done"
+    return "mine"
+
+
+def _await_held(plan: StudyPlan, held: list[str], rec: _Recorder, poll_s: float) -> None:
+    """Wait for the cases other processes hold: each is read when its result appears, or
+    computed here when its claim goes stale without one (the owner died or failed it)."""
+    waiting = list(held)
+    while waiting:
+        for digest in list(waiting):
+            path = case_path(rec.cases_dir, digest)
+            if path.exists() and check_cached_case(path, digest) is None:
+                rec.cached(digest)
+                rec.on_done(digest)
+                waiting.remove(digest)
+            elif claim_held(rec, digest):
+                continue  # its owner is still at it
+            elif (
+                failed_path(rec.cases_dir, digest).exists()
+                and not claim_path(rec.cases_dir, digest).exists()
+            ):  # the owner finished it with a failure: that is its outcome
+                waiting.remove(digest)
+                text = failed_path(rec.cases_dir, digest).read_text("utf-8").strip()
+                rec.failed_elsewhere(digest, text)
+            else:  # the owner died or gave it up: computed here (or held by yet another)
+                waiting.remove(digest)
+                waiting += _run_serial(plan, [digest], rec)
+        if waiting:
+            time.sleep(poll_s)
+
+
+def claim_held(rec: _Recorder, digest: str) -> bool:
+    """Whether a live process other than this one holds the case's claim."""
+    return holder(claim_path(rec.cases_dir, digest)) is not None
 
 
 @contextlib.contextmanager
@@ -346,6 +409,7 @@ def run_cases(
     on_done: Callable[[str], None] | None = None,
     cases_dir: str | Path | None = None,
     on_invalid: Callable[[str, str], None] | None = None,
+    poll_s: float = 1.0,
 ) -> StudyOutcome:
     """Compute every case of ``plan`` that has no result file in the case folder yet.
 
@@ -367,6 +431,10 @@ def run_cases(
     on_invalid
         Called with (hash, reason) for each cached file that failed
         :func:`check_cached_case`; the file is moved to ``<hash>.nc.bad`` and recomputed.
+    poll_s
+        How often to look for the results of cases another process has claimed
+        (:mod:`railbridge.study.lock`); they are read when they appear, or computed here
+        when their claim goes stale.
     """
     out_dir = Path(out_dir)
     folder = cases_folder(out_dir, cases_dir)
@@ -390,17 +458,28 @@ def run_cases(
         todo.append(digest)
     if on_start is not None:
         on_start(len(plan.unique_hashes), len(plan.unique_hashes) - len(todo))
-    if todo:
-        if use_dask:
+    try:
+        held = []
+        if todo and use_dask:
+            states = {d: _claim(rec, d) for d in todo}
+            mine = [d for d, state in states.items() if state == "mine"]
+            held = [d for d, state in states.items() if state == "held"]
             try:
-                _run_dask(plan, todo, rec, workers=workers, scheduler=scheduler)
+                if mine:
+                    _run_dask(plan, mine, rec, workers=workers, scheduler=scheduler)
             except InputError:  # e.g. an unreachable scheduler: leave no empty folders
+                for digest in mine:
+                    release(folder, digest)
                 for path in reversed(created):
                     with contextlib.suppress(OSError):
                         path.rmdir()  # only if still empty
                 raise
-        else:
-            _run_serial(plan, todo, rec)
+        elif todo:
+            held = _run_serial(plan, todo, rec)
+        _await_held(plan, held, rec, poll_s)
+    finally:  # an interrupt or a failure leaves no claim of this process behind
+        for digest in todo:
+            release(folder, digest)
     return StudyOutcome(out_dir=out_dir, outcomes=rec.outcomes)
 
 

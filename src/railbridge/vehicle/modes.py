@@ -21,9 +21,9 @@ Dynamics, 2006). The lower sway has the lower frequency.
 from __future__ import annotations
 
 from enum import StrEnum
+from typing import TYPE_CHECKING
 
 import numpy as np
-import xarray as xr
 from scipy.linalg import eigh
 
 from railbridge.vehicle.dofs import (
@@ -38,6 +38,9 @@ from railbridge.vehicle.dofs import (
     car_dof_labels,
 )
 from railbridge.vehicle.params import Vehicle
+
+if TYPE_CHECKING:  # xarray is imported where the table is made: importing vehicle stays light
+    import xarray as xr
 from railbridge.vehicle.suspension import car_mass_vector, linear_matrices, suspension_layout
 
 __all__ = ["Clamp", "vehicle_modes"]
@@ -117,6 +120,8 @@ def vehicle_modes(
         _describe(shapes[:, j], energy[:, j], bodies, heights) for j in range(len(frequency))
     ]
     n = len(frequency)
+    import xarray as xr
+
     return xr.Dataset(
         data_vars={
             "frequency_Hz": (

@@ -170,3 +170,33 @@ def test_modes_command_lists_and_writes(tmp_path):
     assert result.exit_code == 0, result.output
     assert "girder vertical bending" in result.stdout
     assert out.stat().st_size > 0
+
+
+def test_the_lazy_commands_help_is_their_own():
+    """``railbridge --help`` lists study, assess and identify without importing them (issue 25
+    item 13); the one-line help it shows is each command's own."""
+    import click
+
+    from railbridge.cli import _LazyGroup
+
+    ctx = click.Context(main)
+    for name, (_, _, shown) in _LazyGroup.lazy.items():
+        assert main.get_command(ctx, name).get_short_help_str(200) == shown, name
+
+
+def test_help_starts_without_the_heavy_libraries():
+    """The top-level help and ``vehicle list`` import neither SciPy's signal module, xarray,
+    numba nor the feature packages."""
+    import subprocess
+    import sys
+
+    code = (
+        "import sys; from railbridge.cli import main\n"
+        "try:\n    main(['--help'])\nexcept SystemExit:\n    pass\n"
+        "heavy = [m for m in ('scipy.signal', 'xarray', 'numba', 'railbridge.assess',"
+        " 'railbridge.identify', 'railbridge.study', 'railbridge.bearing.studies')"
+        " if m in sys.modules]\n"
+        "print('HEAVY', heavy)"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert "HEAVY []" in out.stdout, out.stdout[-300:]

@@ -174,6 +174,23 @@ MATRIX = [
         {"m.nc": "MEAS-ZERO:bridge_midspan_vertical_acceleration"},
         ("identify", "{tmp}/m.nc"), 2,
         "bridge_midspan_vertical_acceleration[1] is constant (0) over the record"),
+    Row("assess-unknown-train", "25.6", "`assess --trains hslm_a99`", {},
+        ("assess", "--trains", "hslm_a99", "-o", "{tmp}/d", "-q"), 2,
+        "--trains hslm_a99: no such train; allowed: seed_crh380b"),
+    Row("profile-of-nuls", "25.7", "a profile file of NUL bytes",
+        {"s.toml": _toml('[irregularity]\nspectrum = "file"\nfile = "p.csv"\n'),
+         "p.csv": "BYTES:" + "\x00" * 65536},
+        ("scenario", "check", "{tmp}/s.toml"), 2, "the first line is not a profile header"),
+    Row("profile-100-m", "25.8", "a profile of 100 m amplitude",
+        {"s.toml": _toml('[irregularity]\nspectrum = "file"\nfile = "p.csv"\n'),
+         "p.csv": "PROFILE:100"},
+        ("scenario", "check", "{tmp}/s.toml"), 2, "row 1402, vertical_left_m = 100 m; allowed:"),
+    Row("scenario-with-bom", "25.9", "a scenario with a UTF-8 byte-order mark and a bad key",
+        {"s.toml": "BYTES:\ufeffschema_version = 1\n[train]\nsped = 1\n"},
+        ("scenario", "check", "{tmp}/s.toml"), 2, "unknown key 'train.sped'"),
+    Row("identify-design-and-measurement", "25.11", "`identify MEAS.nc --design`",
+        {"m.nc": "MEAS:{}"}, ("identify", "{tmp}/m.nc", "--design"), 2,
+        "give MEASUREMENT or --design, not both"),
 ]  # fmt: skip
 
 _RATES = ",".join(f"{r / 125000:.7f}" for r in range(125000))  # 8 x 125,000 = 10**6 cases
@@ -234,8 +251,9 @@ def _make(tmp: Path, files: dict) -> None:
             from railbridge.vehicle.catalog import vehicle_show_text
 
             path.write_text(vehicle_show_text(text.removeprefix("VEHICLE:")))
-        elif text == "PROFILE":  # 700 m of smooth rails, 0.25 m apart (the default's path)
-            rows = [f"{-300 + 0.25 * i:.2f},0.0,0.0" for i in range(2801)]
+        elif text.startswith("PROFILE"):  # 700 m of rails, 0.25 m apart (the default's path)
+            z = float(text.partition(":")[2] or 0.0)  # one row at this height
+            rows = [f"{-300 + 0.25 * i:.2f},{z if i == 1400 else 0.0},0.0" for i in range(2801)]
             path.write_text("x_m,vertical_left_m,vertical_right_m\n" + "\n".join(rows) + "\n")
         elif text.startswith("MEAS:"):
             _measurement(path, json.loads(text.removeprefix("MEAS:")))
@@ -344,6 +362,27 @@ def test_ctrl_c_exits_130_and_leaves_no_temporary_file(tmp_path):
         assert proc.returncode == 130, err
         assert "railbridge: interrupted" in err
         assert not out.exists() and not list(tmp_path.glob(".*rbtmp*"))
+
+
+def test_a_signal_while_the_command_line_is_still_importing_exits_130(tmp_path):
+    """Issue 25 item 5: SIGINT or SIGTERM in the first moments of ``railbridge run`` (the
+    imports) gave a KeyboardInterrupt traceback and death by signal, or status 143. The
+    console script's entry installs its handlers before any heavy import."""
+    script = "from railbridge.entry import main; main()"
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        proc = subprocess.Popen(
+            [sys.executable, "-c", script, "run", "-o", str(tmp_path / "r.nc"), "--quiet"],
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+            cwd=tmp_path,
+        )
+        time.sleep(0.3)  # the imports of the command line take seconds: still importing
+        proc.send_signal(sig)
+        _, err = proc.communicate(timeout=60)
+        assert proc.returncode == 130, err
+        assert err.strip().splitlines()[-1] == "railbridge: interrupted", err
+        assert "Traceback" not in err and not list(tmp_path.iterdir())
 
 
 def test_a_dead_writers_temporary_file_is_removed_by_the_next_write(tmp_path):

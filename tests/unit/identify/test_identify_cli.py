@@ -214,14 +214,19 @@ def test_the_pair_table_is_built_once_per_table(monkeypatch):
 @pytest.mark.slow
 def test_a_measurement_without_evidence_is_not_called_intact(tmp_path):
     """Issue 25 item 1: case #3 at 80 % with its vertical accelerometer scaled by 1e30 (a unit
-    or scale error) gave "Verdict: intact"; its free decay's modes match no mode family of
-    the bridge, so the verdict is "no evidence" — exit 0, and the JSON says so too."""
+    or scale error) gave "Verdict: intact". Here (NumPy 2.4, SciPy 1.17) its free decay's
+    modes match no mode family of the bridge, so the verdict is "no evidence" — exit 0, and
+    the JSON says so too; where another LAPACK finds the modes, #3 is named. Never intact."""
     ds = xr.open_dataset(DATA / "case3_rate80.nc", engine="h5netcdf").load()
     ds["bridge_midspan_vertical_acceleration"] = ds.bridge_midspan_vertical_acceleration * 1e30
     ds.to_netcdf(tmp_path / "scaled.nc", engine="h5netcdf")
     r = CliRunner().invoke(main, ["identify", str(tmp_path / "scaled.nc"), "-o", str(tmp_path)])
     assert r.exit_code == 0, r.output
-    assert "**Verdict: no evidence**" in r.stdout and "Verdict: intact" not in r.stdout
+    assert "Verdict: intact" not in r.stdout
     report = json.loads((tmp_path / "identification.json").read_text("utf-8"))
-    assert report["verdict"] == "no evidence" and report["intact"] is False
-    assert report["p_intact"] is None and "matches a mode family" in report["no_evidence"]
+    assert report["intact"] is False
+    if report["verdict"] == "no evidence":
+        assert "**Verdict: no evidence**" in r.stdout
+        assert report["p_intact"] is None and "matches a mode family" in report["no_evidence"]
+    else:
+        assert report["verdict"] == "damaged" and 3 in report["cases"]

@@ -80,6 +80,7 @@ def test_a_bad_cached_case_is_moved_aside_and_recomputed(tmp_path, stamp, fault,
 
     def fake_compute(plan_, todo, rec):  # stands in for the solver: record what would run
         computed.extend(todo)
+        return []  # no case held by another process
 
     monkeypatch.setattr("railbridge.study.execute._run_serial", fake_compute)
     run_cases(plan, tmp_path, use_dask=False, on_invalid=lambda d, r: seen.append((d, r)))

@@ -99,8 +99,8 @@ def test_two_case_study_on_two_dask_workers_equals_the_single_runs(tmp_path):
     scalars = [n for n, v in singles[0].data_vars.items() if v.ndim == 0]
     assert "max_derailment_factor" in scalars and len(scalars) >= 8
     for k, single in enumerate(singles):
-        for name in scalars:  # exact: the combined file copies, never recomputes
-            assert combined[name].values[k] == single[name].values, name
+        for name in scalars:  # exact (NaN for what moving loads do not produce): copied
+            np.testing.assert_array_equal(combined[name].values[k], single[name].values, name)
         for name in spec.histories:
             np.testing.assert_array_equal(combined[name].values[k], single[name].values)
         np.testing.assert_array_equal(combined.time.values, single.time.values)
@@ -222,3 +222,26 @@ def test_a_failing_case_is_listed_and_does_not_stop_the_others(tmp_path):
     assert "failed: train_model=full rate_case5=0" in result.stderr
     assert "2 cached, 0 computed, 1 failed" in result.stderr
     assert (tmp_path / "out" / "study.nc").exists()
+
+
+@pytest.mark.slow
+def test_two_studies_on_one_folder_compute_each_case_once(tmp_path):
+    """Issue 25 item 12: two real processes on the same study folder; each case is claimed
+    by one (railbridge.study.lock), the other reads its result. Both finish complete."""
+    parameters = {"damage.case3.rate": [0.0, 0.2, 0.4, 0.6]}
+    sweep = _sweep_file(tmp_path, FORCES_CHEAP, parameters)
+    out = tmp_path / "out"
+    cmd = [sys.executable, "-m", "railbridge.cli", "study", str(sweep), "-o", str(out),
+           "--no-dask", "-q"]  # fmt: skip
+    procs = [subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+             for _ in range(2)]  # fmt: skip
+    for proc in procs:
+        _, err = proc.communicate(timeout=300)
+        assert proc.returncode == 0, err
+    spec = {"schema_version": 1, "name": "sweep", "mode": "grid",
+            "base_overrides": FORCES_CHEAP, "parameters": parameters}  # fmt: skip
+    plan = plan_study(spec_from_dict(spec))
+    computed = [e["hash"] for e in read_log(out) if e["status"] == "computed"]
+    assert sorted(computed) == sorted(plan.unique_hashes)  # every case once, none twice
+    assert not list((out / "cases").glob("*.lock"))  # every claim released
+    assert list(read_result(out / "study.nc").case_status.values) == ["ok"] * 4
