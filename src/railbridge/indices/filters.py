@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.signal import butter, sosfiltfilt
 
 __all__ = ["lowpass"]
 
@@ -17,6 +16,10 @@ def lowpass(
     Used, for example, for deck accelerations (EN 1990 A2.4.4.2.1 considers frequencies up to
     max(30 Hz, 1.5 f₁, f₃)). A cutoff at or above the Nyquist frequency returns the signal.
     """
+    # imported here: scipy.signal costs ≈ 0.9 s, which every command that only reads the
+    # indicator registry (scenario check, --help) would otherwise pay
+    from scipy.signal import butter, sosfiltfilt
+
     x = np.asarray(signal, dtype=float)
     nyquist = 0.5 / sample_interval_s
     if cutoff_Hz <= 0.0:
