@@ -94,6 +94,13 @@ class RailbridgeGroup(click.Group):
             fail(f"{where}: {exc.format_message()} (see {where} --help)", EXIT_INPUT)
         except click.ClickException as exc:
             fail(exc.format_message(), exc.exit_code)
+        except BaseException:
+            # an interrupt that native code turned into its own error (pydantic-core was seen
+            # to panic when the KeyboardInterrupt arrived while it built its validators)
+            if _INTERRUPTED[0]:
+                click.echo("railbridge: interrupted", err=True)
+                sys.exit(EXIT_INTERRUPTED)
+            raise
         finally:
             if previous is not None:
                 for sig, handler in previous.items():

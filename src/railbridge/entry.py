@@ -9,8 +9,8 @@ with the one line the command line prints for an interrupted run
 
 from __future__ import annotations
 
+import os
 import signal
-import sys
 from typing import Any
 
 __all__ = ["main"]
@@ -21,16 +21,19 @@ _EXIT_INTERRUPTED = 130
 
 
 def _interrupt(signum: int, frame: Any) -> None:
-    raise KeyboardInterrupt
+    # Nothing is written yet while the command line imports, so there is nothing to clean
+    # up: leave at once. Raising KeyboardInterrupt here is not safe: inside a native
+    # extension's import (pydantic-core building its validators was seen to) it becomes a
+    # panic with a traceback instead of an interrupt.
+    os.write(2, b"railbridge: interrupted\n")
+    os._exit(_EXIT_INTERRUPTED)
 
 
 def main() -> None:
-    """Install the signal handlers, then run :data:`railbridge.cli.main`."""
+    """Install the signal handlers, then run :data:`railbridge.cli.main` (whose own
+    handlers replace these once a command starts, to clean up its temporary files)."""
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, _interrupt)
-    try:
-        from railbridge.cli import main as cli_main
-    except KeyboardInterrupt:
-        sys.stderr.write("railbridge: interrupted\n")
-        sys.exit(_EXIT_INTERRUPTED)
+    from railbridge.cli import main as cli_main
+
     cli_main()
