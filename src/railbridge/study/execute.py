@@ -287,7 +287,7 @@ def _await_held(plan: StudyPlan, held: list[str], rec: _Recorder, poll_s: float)
                 rec.cached(digest)
                 rec.on_done(digest)
                 waiting.remove(digest)
-            elif claim_held(rec, digest):
+            elif _claim_held(rec, digest):
                 continue  # its owner is still at it
             elif (
                 failed_path(rec.cases_dir, digest).exists()
@@ -303,7 +303,7 @@ def _await_held(plan: StudyPlan, held: list[str], rec: _Recorder, poll_s: float)
             time.sleep(poll_s)
 
 
-def claim_held(rec: _Recorder, digest: str) -> bool:
+def _claim_held(rec: _Recorder, digest: str) -> bool:
     """Whether a live process other than this one holds the case's claim."""
     return holder(claim_path(rec.cases_dir, digest)) is not None
 
