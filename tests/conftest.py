@@ -43,7 +43,7 @@ def _group(item: pytest.Item) -> str | None:
     for name in info.names_closure:
         for fixturedef in info.name2fixturedefs.get(name, ()):
             # the test files' own module fixtures (pytest's built-ins live outside tests/)
-            if fixturedef.scope == "module" and "tests" in str(fixturedef.baseid or ""):
+            if fixturedef.scope == "module" and str(fixturedef.baseid).startswith("tests/"):
                 return item.module.__name__
     return None
 

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import dataclasses
 import enum
+import math
 import typing
 from collections.abc import Callable
 from pathlib import Path
@@ -247,8 +248,6 @@ def _train_summary(sc: Any) -> str:
 
 def _percent(rate: float) -> str:
     """A damage rate in %, rounded down to 0.1 %: 0.999999 is 99.9 %, never 100 %."""
-    import math
-
     return f"{math.floor(rate * 1000) / 10:g}%"
 
 

@@ -12,6 +12,12 @@ from railbridge.kernel_cache import PACKAGE, cold_kernel_sources, kernel_sources
 _HERTZ = "from railbridge.contact.hertz import hertz_force; hertz_force(1e-4, 4.5e-8)"
 
 
+def _compile_hertz_into(cache_dir):
+    """hertz's ufunc (explicit signatures) compiles into NUMBA_CACHE_DIR on first use."""
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(cache_dir)}
+    subprocess.run([sys.executable, "-c", _HERTZ], env=env, check=True, timeout=120)
+
+
 def test_the_kernel_modules_are_found_by_their_cache_option():
     found = {p.relative_to(PACKAGE).as_posix() for p in kernel_sources()}
     # the hot path's kernels and the eagerly compiled contact ufuncs
@@ -22,19 +28,14 @@ def test_the_kernel_modules_are_found_by_their_cache_option():
 def test_an_empty_cache_is_cold_and_a_compiled_module_is_not(tmp_path, monkeypatch):
     monkeypatch.setattr(kernel_cache, "_cache_dirs", lambda source: [tmp_path])
     assert set(cold_kernel_sources()) == set(kernel_sources())
-    # hertz's ufunc (explicit signatures) compiles into NUMBA_CACHE_DIR on first use
-    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path)}
-    subprocess.run([sys.executable, "-c", _HERTZ], env=env,
-                   check=True, timeout=120)  # fmt: skip
+    _compile_hertz_into(tmp_path)
     cold = {p.name for p in cold_kernel_sources()}
     assert "hertz.py" not in cold and "kernels.py" in cold
 
 
 def test_an_index_of_another_numba_version_does_not_count(tmp_path, monkeypatch):
     monkeypatch.setattr(kernel_cache, "_cache_dirs", lambda source: [tmp_path])
-    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path)}
-    subprocess.run([sys.executable, "-c", _HERTZ], env=env,
-                   check=True, timeout=120)  # fmt: skip
+    _compile_hertz_into(tmp_path)
     monkeypatch.setattr(kernel_cache, "_numba_version", lambda: "0.0.1")
     assert "hertz.py" in {p.name for p in cold_kernel_sources()}
 
