@@ -1,7 +1,7 @@
 """How the command line reports failures: one line on stderr and a documented exit status.
 
-Shared by :mod:`railbridge.cli` and :mod:`railbridge.study.cli` (kept apart from both so
-that neither imports the other).
+Shared by :mod:`railbridge.cli` (the top-level group) and the command modules (every
+package's ``cli.py``), kept apart from all of them so that none imports another.
 """
 
 from __future__ import annotations

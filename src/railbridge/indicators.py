@@ -33,7 +33,6 @@ from railbridge.indices import STANDARD_GRAVITY
 
 __all__ = [
     "INDICATORS",
-    "NOT_PRODUCED",
     "Group",
     "Indicator",
     "Reduction",
@@ -276,62 +275,43 @@ def summarise(
 DECK_ACCELERATION_LIMIT_BALLASTED = 3.5
 DECK_ACCELERATION_LIMIT_DIRECT = 5.0
 
-#: Indicators a train model cannot produce (its result holds zeros there): moving forces
-#: have no vehicle and no lateral force, a sprung mass has no lateral dynamics.
-NOT_PRODUCED = {
-    "moving_force": (
-        "max_derailment_factor",
-        "max_wheel_unloading_rate",
-        "max_wheelset_lateral_force",
-        "max_carbody_vertical_acceleration",
-        "max_carbody_lateral_acceleration",
-        "max_carbody_vertical_acceleration_cog",
-        "max_carbody_lateral_acceleration_cog",
-    ),
-    "sprung_mass": (
-        "max_derailment_factor",
-        "max_wheelset_lateral_force",
-        "max_carbody_lateral_acceleration",
-        "max_carbody_lateral_acceleration_cog",
-    ),
-    "full": (),
-}
-
 
 def case_limits(
-    track_model: str, min_static_axle_load_N: float, indicators: Sequence[Indicator] = INDICATORS
+    ballasted: bool, min_static_axle_load_N: float, indicators: Sequence[Indicator] = INDICATORS
 ) -> dict[str, float | None]:
     """The limit of each indicator for one case, in display units (None: no limit).
 
     As the registry's, except the deck acceleration, 3.5 m/s² on ballasted track and 5.0
-    m/s² otherwise (EN 1990 A2.4.4.2.1(4)), and the wheelset lateral force, 10 + P₀/3 kN
-    with P₀ the static axle load in kN (Prud'homme, EN 14363; the lightest axle's, which
-    gives the lowest limit).
+    m/s² otherwise (EN 1990 A2.4.4.2.1(4); ``ballasted``: the track builder's
+    ``BALLASTED``), and the wheelset lateral force, 10 + P₀/3 kN with P₀ the static axle
+    load in kN (Prud'homme, EN 14363; the lightest axle's, which gives the lowest limit).
     """
     limits: dict[str, float | None] = {ind.name: ind.limit for ind in indicators}
     limits["max_midspan_vertical_acceleration"] = (
-        DECK_ACCELERATION_LIMIT_BALLASTED
-        if track_model == "ballasted"
-        else DECK_ACCELERATION_LIMIT_DIRECT
+        DECK_ACCELERATION_LIMIT_BALLASTED if ballasted else DECK_ACCELERATION_LIMIT_DIRECT
     )
     limits["max_wheelset_lateral_force"] = 10.0 + min_static_axle_load_N / 1e3 / 3.0
     return limits
 
 
 def case_verdicts(
-    ds: xr.Dataset, track_model: str, train_model: str, indicators: Sequence[Indicator] = INDICATORS
+    ds: xr.Dataset,
+    ballasted: bool,
+    not_produced: Sequence[str],
+    indicators: Sequence[Indicator] = INDICATORS,
 ) -> dict[str, tuple[float | None, str]]:
-    """(limit, verdict) of each indicator: "pass", "fail", "n/a" (not produced) or "-" (no
-    limit). Limits in display units (:func:`case_limits`)."""
+    """(limit, verdict) of each indicator: "pass", "fail", "n/a" (in ``not_produced``: the
+    train model's own list, ``TrainModelEntry.not_produced``) or "-" (no limit). Limits in
+    display units (:func:`case_limits`)."""
     wheel = np.asarray(ds["static_wheel_load"].values, dtype=float)
     axle = wheel.reshape(-1, 2).sum(axis=1) if wheel.size % 2 == 0 else wheel
-    limits = case_limits(track_model, float(axle.min()), indicators)
+    limits = case_limits(ballasted, float(axle.min()), indicators)
     out: dict[str, tuple[float | None, str]] = {}
     for ind in indicators:
         if ind.name not in ds:
             continue
         limit = limits.get(ind.name)
-        if ind.name in NOT_PRODUCED.get(train_model, ()):
+        if ind.name in not_produced:
             out[ind.name] = (limit, "n/a")
         elif limit is None:
             out[ind.name] = (None, "-")
@@ -341,10 +321,13 @@ def case_verdicts(
     return out
 
 
-def without_not_produced(ds: xr.Dataset, train_model: str) -> xr.Dataset:
-    """``ds`` with every indicator the train model cannot produce (:data:`NOT_PRODUCED`) set
-    to NaN: its history holds zeros (or round-off), and a stored 0 would read as a value."""
-    names = [n for n in NOT_PRODUCED.get(train_model, ()) if n in ds]
+def without_not_produced(
+    ds: xr.Dataset, train_model: str, not_produced: Sequence[str]
+) -> xr.Dataset:
+    """``ds`` with every indicator the train model cannot produce (``not_produced``, its
+    entry's list) set to NaN: its history holds zeros (or round-off), and a stored 0 would
+    read as a value."""
+    names = [n for n in not_produced if n in ds]
     if not names:
         return ds
     out = ds.copy()
@@ -357,11 +340,13 @@ def without_not_produced(ds: xr.Dataset, train_model: str) -> xr.Dataset:
     return out
 
 
-def verdict_attrs(ds: xr.Dataset, track_model: str, train_model: str) -> dict[str, object]:
+def verdict_attrs(
+    ds: xr.Dataset, ballasted: bool, not_produced: Sequence[str]
+) -> dict[str, object]:
     """Result attrs: ``limit_<name>`` (display units) and ``verdict_<name>`` per indicator,
     and ``verdict`` = "fail" if any indicator fails, else "pass"."""
     attrs: dict[str, object] = {}
-    verdicts = case_verdicts(ds, track_model, train_model)
+    verdicts = case_verdicts(ds, ballasted, not_produced)
     for name, (limit, verdict) in verdicts.items():
         if limit is not None:
             attrs[f"limit_{name}"] = float(limit)

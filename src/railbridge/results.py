@@ -9,6 +9,7 @@ are welcome; these are the contract.
 
 from __future__ import annotations
 
+import tomllib
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -19,6 +20,7 @@ import xarray as xr
 from numpy.typing import ArrayLike, NDArray
 
 from railbridge import __version__
+from railbridge.errors import InputError
 from railbridge.indicators import INDICATORS, Indicator, summarise
 from railbridge.indices import (
     Axis,
@@ -29,7 +31,7 @@ from railbridge.indices import (
     wheelset_lateral_force,
 )
 from railbridge.outputs import atomic_path, note_input
-from railbridge.params.loading import scenario_to_toml
+from railbridge.params.loading import scenario_from_dict, scenario_to_toml
 from railbridge.params.scenario import Scenario
 
 __all__ = [
@@ -50,6 +52,7 @@ __all__ = [
     "make_result",
     "read_result",
     "schema_problems",
+    "stored_scenario",
     "validity_warnings",
     "write_result",
 ]
@@ -572,3 +575,36 @@ def assemble_result(
         indicators=indicators,
         attrs=_run_attrs(structure, dt, k, deck),
     )
+
+
+def stored_scenario(result: Path) -> Scenario:
+    """The resolved scenario a result file stores (its ``scenario`` attribute), to re-run.
+
+    Raises
+    ------
+    InputError
+        A missing file, not a result, or a stored scenario that is missing, not TOML, or not
+        a whole resolved scenario (one line naming the file).
+    """
+    if not result.is_file():
+        raise InputError(f"{result}: result file not found")
+    try:
+        ds = read_result(result)
+    except (OSError, ValueError) as exc:
+        raise InputError(f"{result}: not a railbridge result file ({exc})") from None
+    text = ds.attrs.get("scenario")
+    if not isinstance(text, str):
+        raise InputError(f"{result}: no stored scenario (attribute 'scenario' missing)")
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise InputError(f"{result}: its stored scenario is not valid TOML ({exc})") from None
+    # a resolved scenario names its schema and every table: an empty or cut attribute would
+    # otherwise run the built-in default case without a word
+    if "schema_version" not in data:
+        shown = "empty" if not text.strip() else "without schema_version"
+        raise InputError(
+            f"{result}: its stored scenario is {shown}; allowed: the full resolved scenario "
+            "that railbridge run stores"
+        )
+    return scenario_from_dict(data, source=f"{result} (stored scenario)")

@@ -9,7 +9,8 @@ from click.testing import CliRunner
 
 from railbridge.cli import main
 
-EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+TESTS = Path(__file__).resolve().parents[1]
+EXAMPLES = TESTS.parent / "examples"
 SCENARIOS = ["assess_damaged.toml", "beam_with_a_vehicle_file.toml", "dipped_joint.toml",
              "formation.toml"]  # fmt: skip
 VEHICLES = ["my_crh380b.toml", "power_car.toml", "single_axle.toml", "sprung_mass.toml",

@@ -6,8 +6,9 @@ import os
 import subprocess
 import sys
 
-from railbridge import cli, kernel_cache
+from railbridge import kernel_cache
 from railbridge.kernel_cache import PACKAGE, cold_kernel_sources, kernel_sources
+from railbridge.solver import cli as solver_cli
 
 _HERTZ = "from railbridge.contact.hertz import hertz_force; hertz_force(1e-4, 4.5e-8)"
 
@@ -42,8 +43,8 @@ def test_an_index_of_another_numba_version_does_not_count(tmp_path, monkeypatch)
 
 def test_the_command_line_says_so_only_when_cold(monkeypatch, capsys):
     monkeypatch.setattr(kernel_cache, "cold_kernel_sources", lambda: kernel_sources()[:1])
-    cli._announce_compilation()
+    solver_cli._announce_compilation()
     assert capsys.readouterr().err.startswith("first run after an install: numba compiles")
     monkeypatch.setattr(kernel_cache, "cold_kernel_sources", lambda: ())
-    cli._announce_compilation()
+    solver_cli._announce_compilation()
     assert capsys.readouterr().err == ""

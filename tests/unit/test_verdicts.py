@@ -10,8 +10,8 @@ from railbridge.solver.run import run_scenario
 
 
 def test_case_limits_follow_the_track_and_the_axle_load():
-    slab = case_limits("slab", 150e3)
-    ballasted = case_limits("ballasted", 150e3)
+    slab = case_limits(False, 150e3)
+    ballasted = case_limits(True, 150e3)
     # EN 1990 A2.4.4.2.1(4): 3.5 m/s² on ballasted track, 5.0 m/s² with direct fastening
     assert slab["max_midspan_vertical_acceleration"] == 5.0
     assert ballasted["max_midspan_vertical_acceleration"] == 3.5

@@ -6,7 +6,7 @@
    (:func:`assessment_scenario`) unless the user gave one;
 2. one task per train (:func:`compute_train`): prepare the engine (once per process), sweep
    the speeds (:func:`railbridge.assess.sweep.sweep_train`); the tasks run in this process
-   or on Dask workers (:func:`railbridge.study.execute.dask_client`), and each train's
+   or on Dask workers (:func:`railbridge.cluster.dask_client`), and each train's
    result is cached in ``OUT/cases/<hash>.nc`` under the hash of the package version, the
    code fingerprint, the structure's scenario, the train and the options (a rerun computes
    only what is missing);
@@ -34,12 +34,17 @@ from railbridge.assess import en_rules
 from railbridge.assess.checks import AssessBasis, assessment_checks, resonance_table
 from railbridge.assess.engine import CUTOFF_FACTOR, Engine, prepare, train_case
 from railbridge.assess.sweep import SweepOptions, stack_trains, sweep_train
+from railbridge.cluster import dask_client
 from railbridge.errors import InputError
+from railbridge.fingerprint import code_fingerprint
 from railbridge.outputs import atomic_path, prepare_out_dir
 from railbridge.params import scenario_from_dict, scenario_to_toml
-from railbridge.params.scenario import Scenario, TrackModel, TrainModel
+from railbridge.params.scenario import Scenario, TrainModel
+from railbridge.params.units import m_per_s
+from railbridge.params.vehicle_schema import VehicleKind
+from railbridge.solver.setup import resolve
 from railbridge.solver.trains import TRAIN_MODELS
-from railbridge.study.plan import code_fingerprint
+from railbridge.structure.build import TRACK_BUILDERS
 from railbridge.vehicle.catalog import LIBRARY_NAMES, vehicle_kind
 from railbridge.vehicle.simple import HSLM_A
 
@@ -89,10 +94,10 @@ class AssessOptions:
     def sweep(self, scenario: Scenario) -> SweepOptions:
         """The speed range: min speed to 1.2 × the line speed (EN 1991-2 6.4.6.2(1))."""
         return SweepOptions(
-            self.min_speed_km_per_h / 3.6,
-            1.2 * self.line_speed(scenario) / 3.6,
-            self.speed_step_km_per_h / 3.6,
-            self.refine_step_km_per_h / 3.6,
+            m_per_s(self.min_speed_km_per_h),
+            m_per_s(1.2 * self.line_speed(scenario)),
+            m_per_s(self.speed_step_km_per_h),
+            m_per_s(self.refine_step_km_per_h),
         )
 
 
@@ -135,7 +140,7 @@ def _coach_length(train: str, scenario: Scenario) -> float | None:
     if train in _HSLM_COACH_M:
         return _HSLM_COACH_M[train]
     kind = vehicle_kind(scenario.train.vehicle)
-    return scenario.train.car_length_m if kind == "full" else None
+    return scenario.train.car_length_m if kind is VehicleKind.FULL else None
 
 
 # one engine per process and structure: a Dask worker builds it for its first train only
@@ -153,7 +158,9 @@ def _engine(
 
 
 def _engine_for(base_toml: str, opts: AssessOptions) -> Engine:
-    return _engine(base_toml, opts.cutoff_factor, opts.time_step_s, opts.min_speed_km_per_h / 3.6)
+    return _engine(
+        base_toml, opts.cutoff_factor, opts.time_step_s, m_per_s(opts.min_speed_km_per_h)
+    )
 
 
 def compute_train(
@@ -164,8 +171,9 @@ def compute_train(
     speeds v = f₁ D / i are refined; ``coach`` None: the scenario's car length for ω."""
     engine = _engine_for(base_toml, opts)
     sc = scenario_from_dict(tomllib.loads(train_toml), source=f"train {label}")
-    part = TRAIN_MODELS[TrainModel.MOVING_FORCE].build(sc, engine.structure)
-    case = train_case(engine, part.vehicle, coach if coach is not None else sc.train.car_length_m)
+    setup = resolve(sc)
+    car_length = coach if coach is not None else sc.train.car_length_m
+    case = train_case(engine, setup.passage, setup.plan, car_length)
     resonances = (
         en_rules.resonance_speeds_m_per_s(engine.band.f1_Hz, coach) if coach is not None else ()
     )
@@ -210,13 +218,14 @@ class Assessment:
     engine: Engine
 
 
-#: Files of ``assess`` that cannot change a sweep's numbers (left out of its fingerprint).
-_PRESENTATION = ("cli.py", "report.py", "figures.py")
+#: Files of ``assess`` that cannot change a sweep's numbers (left out of its fingerprint):
+#: the command, the report, the figures and the comparison with coupled runs.
+_PRESENTATION = ("cli.py", "report.py", "figures.py", "coupled.py")
 
 
 @functools.cache
 def assess_fingerprint() -> str:
-    """sha256 over the run code (:func:`railbridge.study.plan.code_fingerprint`) and the
+    """sha256 over the run code (:func:`railbridge.fingerprint.code_fingerprint`) and the
     computing files of ``assess``: what a cached train sweep depends on."""
     digest = hashlib.sha256(code_fingerprint().encode())
     for path in sorted(Path(__file__).parent.glob("*.py")):
@@ -281,8 +290,6 @@ def _run_tasks(tasks: dict, workers: int, scheduler: str | None, done: Callable)
         return
     from distributed import as_completed
 
-    from railbridge.study.execute import dask_client
-
     with dask_client(workers, scheduler) as client:
         futures = {
             client.submit(compute_train, *args, key=f"railbridge-assess-{d}", pure=False): d
@@ -298,9 +305,9 @@ def _basis(engine: Engine, opts: AssessOptions, coach: dict) -> AssessBasis:
     spans = np.full(sc.bridge.n_spans, sc.bridge.span_length_m)
     rule = en_rules.maintenance_rule(opts.maintenance)
     f1 = engine.band.f1_Hz
-    v_max = 1.2 * opts.line_speed(sc) / 3.6
+    v_max = m_per_s(1.2 * opts.line_speed(sc))
     ballasted = (
-        opts.ballasted if opts.ballasted is not None else sc.track.model is TrackModel.BALLASTED
+        opts.ballasted if opts.ballasted is not None else TRACK_BUILDERS[sc.track.model].BALLASTED
     )
     return AssessBasis(
         f1_Hz=f1,
@@ -308,7 +315,7 @@ def _basis(engine: Engine, opts: AssessOptions, coach: dict) -> AssessBasis:
         band_max_Hz=engine.band.max_Hz,
         span_length_m=spans,
         ballasted=ballasted,
-        line_speed_m_per_s=opts.line_speed(sc) / 3.6,
+        line_speed_m_per_s=m_per_s(opts.line_speed(sc)),
         lm71_midspan_deflection_m=lm71_midspan_deflection(engine, opts.alpha),
         dynamic_factor=np.array([rule.dynamic_factor(float(s)) for s in spans]),
         dynamic_factor_name=rule.dynamic_factor_name,
@@ -350,13 +357,14 @@ def run_assessment(
     for label in opts.trains:
         sc = train_scenario(base, label)
         kind = vehicle_kind(sc.train.vehicle)
+        runs = TRAIN_MODELS[TrainModel.MOVING_FORCE].vehicle_kinds
         if kind is None:
-            names = [n for n, k in LIBRARY_NAMES.items() if k in ("moving_force", "full")]
+            names = [n for n, k in LIBRARY_NAMES.items() if k in runs]
             raise InputError(
                 f"--trains {label}: no such train; allowed: {', '.join(names)}, or a vehicle "
                 "file (.toml)"
             )
-        if kind not in ("moving_force", "full"):
+        if kind not in runs:
             raise InputError(
                 f"--trains {label}: a sprung mass is not a train of axle loads; allowed: "
                 "HSLM-A names, full vehicles, moving-force vehicle files"

@@ -19,6 +19,7 @@ import xarray as xr
 from numpy.typing import NDArray
 
 from railbridge.assess import en_rules
+from railbridge.assess.sweep import peak_speeds
 
 __all__ = ["CHECK_FIELDS", "AssessBasis", "assessment_checks", "resonance_table"]
 
@@ -244,7 +245,6 @@ def _bearing_rows(env: xr.Dataset) -> list[dict]:
 def resonance_table(env: xr.Dataset, basis: AssessBasis, max_order: int = 3) -> list[dict]:
     """Per train with a coach length D: the resonance speeds v_i = f₁ D / i within the
     swept range, and the nearest local maximum of the train's peak deck acceleration."""
-    from railbridge.assess.sweep import peak_speeds
 
     lo, hi = float(env.speed.min()), float(env.speed.max())
     out = []

@@ -271,12 +271,9 @@ def _run(sc, opts, out_dir, given, workers, scheduler, quiet, what):
 
 def _coupled(result, speeds, out_dir, workers, scheduler, quiet) -> list[dict]:
     """Coupled runs of the scenario's own train at ``speeds`` (a study in OUT/coupled), with
-    the fast path's moving forces of the same train beside them."""
-    import numpy as np
-
-    from railbridge.assess.engine import moving_force_history, prepare, train_case
-    from railbridge.params.scenario import TrainModel
-    from railbridge.solver.trains import TRAIN_MODELS
+    the fast path's moving forces of the same train beside them
+    (:func:`railbridge.assess.coupled.compare_coupled`)."""
+    from railbridge.assess.coupled import compare_coupled, comparison_rows
     from railbridge.study.api import run_study
     from railbridge.study.plan import plan_from_base
     from railbridge.study.spec import spec_from_dict
@@ -305,38 +302,7 @@ def _coupled(result, speeds, out_dir, workers, scheduler, quiet) -> list[dict]:
     )
     if report.outcome.failed:
         raise InputError("--coupled: " + "; ".join(report.outcome.failed.values()))
-    ds = report.combined
-    mf = base.model_copy(
-        update={"train": base.train.model_copy(update={"model": TrainModel.MOVING_FORCE})}
-    )
-    part = TRAIN_MODELS[TrainModel.MOVING_FORCE].build(mf, result.engine.structure)
-    # the coupled runs integrate the structure's Rayleigh damping: so does this comparison
-    engine = prepare(
-        base,
-        structure=result.engine.structure,
-        damping="rayleigh",
-        min_speed_m_per_s=min(speeds) / 3.6,
-    )
-    case = train_case(engine, part.vehicle, base.train.car_length_m)
-    rows = []
-    for i, v in enumerate(speeds):
-        one = ds.isel({ds.max_midspan_vertical_displacement.dims[0]: i})
-        fast = moving_force_history(engine, case, v / 3.6)
-        acc_mf = np.abs(fast["midspan_acceleration"]).max()
-        u_cp = 1e3 * float(one.max_midspan_vertical_displacement)
-        rows.append(
-            {
-                "speed (km/h)": f"{v:g}",
-                "deck acc. coupled (m/s²)": f"{float(one.max_midspan_vertical_acceleration):.3f}",
-                "deck acc. moving forces (m/s²)": f"{acc_mf:.3f}",
-                "deflection coupled (mm)": f"{u_cp:.3f}",
-                "deflection moving forces (mm)": f"{-1e3 * fast['midspan_displacement'].min():.3f}",
-                "Q/P": f"{float(one.max_derailment_factor):.3f}",
-                "ΔP/P": f"{float(one.max_wheel_unloading_rate):.3f}",
-                "carbody acc. (m/s²)": f"{float(one.max_carbody_vertical_acceleration):.3f}",
-            }
-        )
-    return rows
+    return comparison_rows(compare_coupled(result, report.combined, speeds))
 
 
 def _summary_line(result) -> str:

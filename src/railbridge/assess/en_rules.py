@@ -18,6 +18,7 @@ from railbridge.indicators import (
     DECK_ACCELERATION_LIMIT_BALLASTED,
     DECK_ACCELERATION_LIMIT_DIRECT,
 )
+from railbridge.params.units import m_per_s
 
 __all__ = [
     "DECK_ACCELERATION_MIN_HZ",
@@ -78,7 +79,7 @@ _TABLE_6_6 = {
 #: Share of φ'' in the dynamic factor: 1 + φ' + φ''/2 (C.1, eq. 6.15) or 1 + φ' + φ'' (C.2).
 _IRREGULARITY_SHARE = {TrackMaintenance.CAREFUL: 0.5, TrackMaintenance.STANDARD: 1.0}
 #: Table A2.7: (highest line speed of the row in m/s, twist limit in m per 3 m).
-_TABLE_A2_7 = ((120.0 / 3.6, 4.5e-3), (200.0 / 3.6, 3.0e-3), (math.inf, 1.5e-3))
+_TABLE_A2_7 = ((m_per_s(120.0), 4.5e-3), (m_per_s(200.0), 3.0e-3), (math.inf, 1.5e-3))
 
 TWIST_GAUGE_M = 1.435  # track gauge s over which the twist t is measured (Fig. A2.1)
 TWIST_BASE_M = 3.0  # length over which the twist is measured

@@ -2,7 +2,7 @@
 
 :func:`prepare` builds the scenario's structure (its bridge, track, bearings and damage), the
 observation rows (:mod:`railbridge.assess.observe`), the EN deck-acceleration band and the
-modal model (:mod:`railbridge.assess.modal`). :func:`train_case` and :func:`case_peaks`
+modal model (:mod:`railbridge.modal.response`). :func:`train_case` and :func:`case_peaks`
 then give the peak responses of a moving-force train at a speed; :func:`moving_force_history`
 gives the histories a ``railbridge run`` with ``train.model = "moving_force"`` records, for
 verification against it.
@@ -15,24 +15,24 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
-from railbridge.assess.modal import (
+from railbridge.assess.observe import Observations, assessment_observations
+from railbridge.bearing import bearing_set
+from railbridge.indices.filters import lowpass
+from railbridge.modal.response import (
     GRID_STEP_M,
     ModalModel,
     ModalResponse,
     TrainLines,
     modal_model,
 )
-from railbridge.assess.modal import respond as modal_respond
-from railbridge.assess.modal import train_lines as modal_train_lines
-from railbridge.assess.observe import Observations, assessment_observations
-from railbridge.bearing import bearing_elements, reference_frequency
-from railbridge.indices.filters import lowpass
+from railbridge.modal.response import respond as modal_respond
+from railbridge.modal.response import train_lines as modal_train_lines
 from railbridge.params.scenario import Scenario
 from railbridge.results import DECK_FILTER_ORDER, DeckBand, deck_acceleration_band
-from railbridge.solver.preflight import plan_run
-from railbridge.solver.track_lines import track_geometry
+from railbridge.solver.passage import Passage
+from railbridge.solver.setup import RunPlan, resolve
 from railbridge.structure.model import Structure, build_structure
-from railbridge.vehicle.simple import MovingForceTrain
+from railbridge.structure.track_lines import track_geometry
 
 __all__ = [
     "CUTOFF_FACTOR",
@@ -42,6 +42,7 @@ __all__ = [
     "Engine",
     "TrainCase",
     "bearing_damping_at",
+    "case_for",
     "case_peaks",
     "moving_force_history",
     "prepare",
@@ -136,16 +137,10 @@ def bearing_damping_at(engine: Engine, speed_m_per_s: float, car_length_m: float
     speed and the train; a ``fixed`` ω or another law gives the structure's own values.
     """
     sc = engine.scenario
-    train = sc.train.model_copy(
-        update={"speed_km_per_h": speed_m_per_s * 3.6, "car_length_m": car_length_m}
-    )
-    omega = reference_frequency(sc.bearings, train)
-    key = round(omega, 12)
+    key = (float(speed_m_per_s), float(car_length_m))
     if key not in engine._bearing_cache:
-        elements = bearing_elements(sc.bearings, sc.bridge, sc.damage, omega)
-        engine._bearing_cache[key] = np.array(
-            [el.damping_N_s_per_m[a] for el in elements for a in range(3) if el.restrained[a]]
-        )
+        bearings = bearing_set(sc.bearings, sc.bridge, sc.damage, speed_m_per_s, car_length_m)
+        engine._bearing_cache[key] = bearings.damping_N_s_per_m
     return engine._bearing_cache[key]
 
 
@@ -154,7 +149,7 @@ class TrainCase:
     """A moving-force train prepared on an engine: its lines, the distance its front
     travels until the last axle has left the last girder, and its static peaks."""
 
-    train: MovingForceTrain
+    passage: Passage
     car_length_m: float
     lines: TrainLines
     travel_m: float
@@ -165,24 +160,28 @@ class TrainCase:
         return self.travel_m / speed_m_per_s + engine.scenario.run.run_out_time_s
 
 
-def train_case(engine: Engine, train: MovingForceTrain, car_length_m: float) -> TrainCase:
-    """Correlate ``train`` with the engine's lines; its static peaks come with it.
+def train_case(engine: Engine, passage: Passage, plan: RunPlan, car_length_m: float) -> TrainCase:
+    """Correlate the passage's axles with the engine's lines; its static peaks come with it.
 
-    Start and travel are those of :func:`railbridge.solver.preflight.plan_run` (start
-    clear of the FE track; end when the last axle has left the bridge), planned once: the
-    travel is the same at every speed.
+    Start and travel are those of the resolved run (:func:`railbridge.solver.setup.resolve`:
+    start clear of the FE track; end when the last axle has left the bridge, on a whole
+    step), planned once: the travel is the same at every speed.
     """
-    offsets = np.asarray(train.axle_offsets_m, float)
-    plan = plan_run(engine.scenario, offsets)
-    travel = (plan.end_time_s - engine.scenario.run.run_out_time_s) * (
-        engine.scenario.train.speed_m_per_s
-    )
-    start = plan.leading_axle_start_m
-    lines = modal_train_lines(engine.modal, offsets, np.asarray(train.axle_loads_N), start)
+    travel = (plan.end_time_s - engine.scenario.run.run_out_time_s) * passage.speed_m_per_s
+    start = passage.start_m
+    lines = modal_train_lines(engine.modal, passage.axle_offsets_m, passage.axle_loads_N, start)
     obs = engine.observations
     mid = lines.static[:, obs.blocks["deck"]][:, obs.midspan_deck_row]
     static = {"midspan_deflection": np.max(-mid, axis=0)}  # downward positive, per span
-    return TrainCase(train, car_length_m, lines, travel, static)
+    return TrainCase(passage, car_length_m, lines, travel, static)
+
+
+def case_for(engine: Engine, scenario: Scenario, car_length_m: float | None = None) -> TrainCase:
+    """The case of ``scenario``'s own train (resolved: :func:`railbridge.solver.setup.
+    resolve`) on the engine; ``car_length_m`` for the loop law, default the scenario's."""
+    setup = resolve(scenario)
+    length = scenario.train.car_length_m if car_length_m is None else car_length_m
+    return train_case(engine, setup.passage, setup.plan, length)
 
 
 def _per_span(values: NDArray, span: NDArray, reduce) -> NDArray:

@@ -15,6 +15,7 @@ from matplotlib.figure import Figure
 
 from railbridge.assess import en_rules
 from railbridge.assess.checks import AssessBasis
+from railbridge.params.units import km_per_h
 
 __all__ = ["FIGURES", "Intact", "assessment_figures", "over_trains"]
 
@@ -36,7 +37,7 @@ def _per_train(ax, env: xr.Dataset, values: xr.DataArray, scale: float = 1.0) ->
     for label, colour in zip(env.train.values, colours, strict=True):
         y = values.sel(train=label).values * scale
         ok = np.isfinite(y)
-        ax.plot(env.speed.values[ok] * 3.6, y[ok], color=colour, lw=1.2, label=str(label))
+        ax.plot(km_per_h(env.speed.values[ok]), y[ok], color=colour, lw=1.2, label=str(label))
 
 
 def _legend(ax) -> None:
@@ -71,7 +72,7 @@ def _intact(ax, intact: Intact | None, values, scale: float = 1.0) -> None:
         return
     env = intact.envelopes
     y = over_trains(values(env, intact.basis)) * scale
-    ax.plot(env.speed.values * 3.6, y, "k:", lw=1.4, label="intact (all trains)")
+    ax.plot(km_per_h(env.speed.values), y, "k:", lw=1.4, label="intact (all trains)")
 
 
 def deck_acceleration_figure(env, basis: AssessBasis, intact=None) -> Figure:
@@ -168,13 +169,13 @@ def bearing_figure(env, basis: AssessBasis, intact=None) -> Figure:
         least = over_trains(-env.bearing_force_max.sel(bearing=label), np.min) / 1e3
         most = over_trains(-env.bearing_force_min.sel(bearing=label)) / 1e3
         name = label.removesuffix(".z")
-        ax.plot(env.speed * 3.6, least, color=f"C{i}", lw=1.2, label=f"{name} least")
-        ax.plot(env.speed * 3.6, most, color=f"C{i}", lw=1.2, ls="--", label=f"{name} largest")
+        ax.plot(km_per_h(env.speed), least, color=f"C{i}", lw=1.2, label=f"{name} least")
+        ax.plot(km_per_h(env.speed), most, color=f"C{i}", lw=1.2, ls="--", label=f"{name} largest")
         if intact is not None:
             ref = intact.envelopes
             y = over_trains(-ref.bearing_force_max.sel(bearing=label), np.min) / 1e3
             ax.plot(
-                ref.speed * 3.6, y, color=f"C{i}", lw=1.0, ls=":", label=f"{name} least, intact"
+                km_per_h(ref.speed), y, color=f"C{i}", lw=1.0, ls=":", label=f"{name} least, intact"
             )
     ax.axhline(0.0, color="red", ls="--", lw=1.0, label="uplift")
     ax.legend(fontsize=7, ncol=2, loc="best", frameon=False)

@@ -29,6 +29,7 @@ from railbridge.assess.assessment import Assessment, AssessOptions
 from railbridge.assess.figures import Intact, assessment_figures
 from railbridge.outputs import atomic_path
 from railbridge.params import scenario_to_toml
+from railbridge.params.units import km_per_h
 from railbridge.plot.save import FIGURE_DPI, save_figure
 from railbridge.structure.model import structure_modes
 
@@ -54,7 +55,7 @@ def format_value(value: float, units: str) -> str:
 
 
 def _speed(v: float) -> str:
-    return "–" if not np.isfinite(v) else f"{v * 3.6:.1f} km/h"
+    return "–" if not np.isfinite(v) else f"{km_per_h(v):.1f} km/h"
 
 
 def assessment_dataset(

@@ -178,7 +178,7 @@ def sweep_train(
         ),
         {"units": "1", "long_name": "speed added by the refinement around a peak"},
     )
-    ds.attrs.update(train=case.train.name, car_length_m=case.car_length_m)
+    ds.attrs.update(train=case.passage.vehicle.name, car_length_m=case.car_length_m)
     return ds
 
 

@@ -3,7 +3,13 @@
 The bearing studies (loop, impact, compare) live in :mod:`railbridge.bearing.studies`.
 """
 
-from railbridge.bearing.elements import BearingElement, bearing_elements, reference_frequency
+from railbridge.bearing.elements import (
+    BearingElement,
+    BearingSet,
+    bearing_elements,
+    bearing_set,
+    reference_frequency,
+)
 from railbridge.bearing.law_objects import LawParameters, bearing_law
 from railbridge.bearing.laws import (
     bearing_force,
@@ -29,6 +35,7 @@ __all__ = [
     "DAMAGE_CASES",
     "RESTRAINED",
     "BearingElement",
+    "BearingSet",
     "BearingType",
     "Direction",
     "GirderEnd",
@@ -36,6 +43,7 @@ __all__ = [
     "bearing_elements",
     "bearing_force",
     "bearing_law",
+    "bearing_set",
     "damage_case",
     "damage_case_number",
     "damaged_stiffness",

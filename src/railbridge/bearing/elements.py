@@ -13,6 +13,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import NDArray
 
 from railbridge.bearing.law_objects import LawParameters, bearing_law
 from railbridge.bearing.laws import damaged_stiffness
@@ -29,12 +30,13 @@ from railbridge.params.scenario import (
     BridgeConfig,
     DamageEntry,
     ReferenceFrequencyMode,
-    TrainConfig,
 )
 
 __all__ = [
     "BearingElement",
+    "BearingSet",
     "bearing_elements",
+    "bearing_set",
     "direction_damping",
     "reference_frequency",
 ]
@@ -62,7 +64,9 @@ class BearingElement:
         return f"span{self.span}.{self.bearing.value}"
 
 
-def reference_frequency(bearings: BearingsConfig, train: TrainConfig) -> float:
+def reference_frequency(
+    bearings: BearingsConfig, speed_m_per_s: float, car_length_m: float
+) -> float:
     r"""Circular frequency ω of the loop law's reference loop (rad/s).
 
     ``car_passage`` (default): the dominant loading frequency of a train of cars of length
@@ -72,7 +76,7 @@ def reference_frequency(bearings: BearingsConfig, train: TrainConfig) -> float:
     if bearings.reference_frequency_mode is ReferenceFrequencyMode.FIXED:
         assert bearings.reference_frequency_rad_per_s is not None  # checked by the record
         return bearings.reference_frequency_rad_per_s
-    return 2.0 * math.pi * train.speed_m_per_s / train.car_length_m
+    return 2.0 * math.pi * speed_m_per_s / car_length_m
 
 
 def _law_parameters(
@@ -177,3 +181,49 @@ def bearing_elements(
                 )
             )
     return tuple(elements)
+
+
+@dataclass(frozen=True)
+class BearingSet:
+    """Every bearing of the bridge at one loading frequency: the elements, and per spring
+    (each restrained direction of each element, in element order) its label, stiffness and
+    damping — what the structure assembles and what a modal path updates."""
+
+    elements: tuple[BearingElement, ...]
+    reference_frequency_rad_per_s: float
+
+    def _per_spring(self, values) -> NDArray:
+        return np.array(
+            [v[a] for el, v in zip(self.elements, values, strict=True) for a in range(3)
+             if el.restrained[a]]
+        )  # fmt: skip
+
+    @property
+    def labels(self) -> tuple[str, ...]:
+        """``span1.fixed.z`` and the like, one per spring."""
+        return tuple(
+            f"{el.label}.{'xyz'[a]}" for el in self.elements for a in range(3) if el.restrained[a]
+        )
+
+    @property
+    def stiffness_N_per_m(self) -> NDArray:
+        """Stiffness per spring (damage applied)."""
+        return self._per_spring([el.stiffness_N_per_m for el in self.elements])
+
+    @property
+    def damping_N_s_per_m(self) -> NDArray:
+        """Damping per spring (the law at the reference frequency)."""
+        return self._per_spring([el.damping_N_s_per_m for el in self.elements])
+
+
+def bearing_set(
+    bearings: BearingsConfig,
+    bridge: BridgeConfig,
+    damage: Sequence[DamageEntry],
+    speed_m_per_s: float,
+    car_length_m: float,
+) -> BearingSet:
+    """The bearings of a bridge under a train of cars ``car_length_m`` long at a speed
+    (:func:`reference_frequency`, :func:`bearing_elements`)."""
+    omega = reference_frequency(bearings, speed_m_per_s, car_length_m)
+    return BearingSet(bearing_elements(bearings, bridge, damage, omega), omega)

@@ -29,6 +29,7 @@ __all__ = [
     "add_girder_nodes",
     "add_pier_nodes",
     "girder_stations",
+    "pier_node_count",
 ]
 
 MAX_GIRDER_ELEMENT_M = 1.0
@@ -85,6 +86,11 @@ def add_girder_nodes(
         ids.append(parts.add_nodes(xyz, 6, NodeKind.GIRDER))
         xs_all.append(xs)
     return tuple(ids), tuple(xs_all)
+
+
+def pier_node_count(bridge: BridgeConfig) -> int:
+    """Nodes :func:`add_pier_nodes` adds: one pier a girder end, ``PIER_ELEMENTS + 1`` each."""
+    return (bridge.n_spans + 1) * (PIER_ELEMENTS + 1) if bridge.piers == "beam" else 0
 
 
 def add_pier_nodes(parts: ModelParts, geo: SpanGeometry, bridge: BridgeConfig) -> tuple:

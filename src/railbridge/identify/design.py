@@ -33,8 +33,8 @@ from numpy.typing import NDArray
 
 from railbridge.identify.inverse import Uncertainty
 from railbridge.identify.quasistatic import (
-    Passage,
     QuasiStaticMap,
+    RecordedPassage,
     design_map,
     quasi_static_channels,
     quasi_static_model,
@@ -195,7 +195,10 @@ def identifiability(
 
 
 def _quasi_static_map(
-    table: ModalTable, channels: tuple[Channel, ...], passage: Passage | None, noise_ratio: float
+    table: ModalTable,
+    channels: tuple[Channel, ...],
+    passage: RecordedPassage | None,
+    noise_ratio: float,
 ) -> tuple[QuasiStaticMap | None, list[int]]:
     """The quasi-static part of a map made before any measurement (None without a passage or
     a displacement or force channel) and the channels it covers."""
@@ -211,7 +214,7 @@ def sensor_map(
     channels: tuple[Channel, ...],
     *,
     noise_ratio: float = 0.05,
-    passage: Passage | None = None,
+    passage: RecordedPassage | None = None,
 ) -> Identifiability:
     """The map of a sensor set before any measurement: the modal part with the same
     signal-to-noise ratio on every channel (:func:`equal_noise_weights`), and with the
@@ -234,7 +237,7 @@ def separating_channels(
     rate: float,
     *,
     noise_ratio: float = 0.05,
-    passage: Passage | None = None,
+    passage: RecordedPassage | None = None,
 ) -> list[Channel]:
     """Channels not in ``channels`` whose addition tells every pair of ``cases`` apart at
     ``rate`` (equal signal-to-noise on every channel; the map's default families): what a

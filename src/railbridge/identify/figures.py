@@ -8,7 +8,8 @@ from pathlib import Path
 
 import numpy as np
 
-from railbridge.identify.quasistatic import LOWPASS_HZ
+from railbridge.identify.quasistatic import LOWPASS_HZ, signals
+from railbridge.outputs import atomic_path
 
 __all__ = ["posterior_figure", "quasi_static_figure"]
 
@@ -17,8 +18,6 @@ def posterior_figure(ident, path: Path) -> Path:
     """Two panels: p(case, rate | data) as an image (the intact mass in the title) and the
     measured (f, ζ) of every mode over the families of the verdict's hypothesis."""
     from matplotlib.figure import Figure
-
-    from railbridge.outputs import atomic_path
 
     post, tab, v = ident.posterior, ident.table, ident.verdict
     fig = Figure(figsize=(11, 4.2), layout="constrained")
@@ -64,9 +63,6 @@ def quasi_static_figure(ident, path: Path) -> Path:
     """One panel per displacement or force channel: the low-passed measured signal over the
     passage, the intact prediction and the verdict's hypothesis (scaled by its s)."""
     from matplotlib.figure import Figure
-
-    from railbridge.identify.quasistatic import signals
-    from railbridge.outputs import atomic_path
 
     qs = ident.quasi_static
     ci, ri = ident.best()

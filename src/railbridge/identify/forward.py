@@ -10,7 +10,7 @@ where M_b, K_b are the girders' and piers' own matrices (the Rayleigh part, refi
 ``railbridge run`` at the damaged structure's first and second vertical bending orders,
 :func:`railbridge.structure.model.build_structure`). Projected on the intact structure's
 modes below a cut-off *widened by the bearings' static shapes* K₀⁻¹Bᵀ
-(:func:`railbridge.assess.modal.damped_basis`), a change of k spans exactly the static part
+(:func:`railbridge.modal.response.damped_basis`), a change of k spans exactly the static part
 of the bearing-force correction, so the low modes of every damaged structure follow from one
 intact basis Ψ (load-dependent Ritz vectors; Wilson, Yuan & Dickens 1982, Earthq. Eng.
 Struct. Dyn. 10:813): with Ψᵀ M Ψ = I, Ψᵀ K₀ Ψ = Λ₀,
@@ -42,11 +42,11 @@ import numpy as np
 import scipy.linalg as sla
 from numpy.typing import NDArray
 
-from railbridge.assess.modal import damped_basis
-from railbridge.bearing import bearing_elements, reference_frequency
+from railbridge.bearing import bearing_set
 from railbridge.fem import Dof
 from railbridge.fem.damping import rayleigh_coefficients
 from railbridge.fem.parts import NodeKind
+from railbridge.modal.basis import damped_basis
 from railbridge.params.scenario import DamageEntry, Scenario
 from railbridge.structure.model import Structure, build_structure
 
@@ -87,11 +87,11 @@ def scenario_with_damage(
 def spring_coefficients(scenario: Scenario) -> tuple[NDArray, NDArray]:
     """(k, c) of every bearing spring of ``scenario``, in the order of
     ``structure.full.bearings.springs`` (span, bearing, restrained axis)."""
-    omega = reference_frequency(scenario.bearings, scenario.train)
-    elements = bearing_elements(scenario.bearings, scenario.bridge, scenario.damage, omega)
-    k = [el.stiffness_N_per_m[a] for el in elements for a in range(3) if el.restrained[a]]
-    c = [el.damping_N_s_per_m[a] for el in elements for a in range(3) if el.restrained[a]]
-    return np.asarray(k, float), np.asarray(c, float)
+    train = scenario.train
+    bearings = bearing_set(
+        scenario.bearings, scenario.bridge, scenario.damage, train.speed_m_per_s, train.car_length_m
+    )
+    return bearings.stiffness_N_per_m, bearings.damping_N_s_per_m
 
 
 @dataclass(frozen=True)

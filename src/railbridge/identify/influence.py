@@ -9,9 +9,9 @@ structural mode (:data:`LOWPASS_HZ`), what is left is mostly the static part,
 .. math:: y_c(t) = -\sum_a \sum_{w=L,R} P_{aw}\, α(x_a)\, \big(R_{w}(x_a)\, K^{-1} r_c^T\big),
           \qquad x_a(t) = x_\text{end} + L_\text{train} + o_a + v\,(t - t_\text{exit}),
 
-with P the static wheel loads, α the FE blend weight (:func:`railbridge.solver.reduced_track.
+with P the static wheel loads, α the FE blend weight (:func:`railbridge.track.reduced.
 blend_weight`), R_w(x) the contact row of wheel w on its rail
-(:class:`railbridge.solver.track_lines.TrackGeometry`) and r_c the channel's row over the
+(:class:`railbridge.structure.track_lines.TrackGeometry`) and r_c the channel's row over the
 structure's DOFs (mid-span DOF, bearing relative displacement d = girder − pier, or k_s d for
 a bearing force). By reciprocity K⁻¹r_cᵀ is one solve per channel (Maxwell–Betti; the
 influence line of c is the contact-row reading of it). A damage changes only the bearing
@@ -41,19 +41,18 @@ from railbridge.bridge.girder import span_geometry
 from railbridge.identify.forward import ModalBasis
 from railbridge.identify.table import Channel, channel_locations
 from railbridge.indices.filters import lowpass
-from railbridge.params.scenario import Scenario, TrackModel
-from railbridge.solver.reduced_track import blend_weight
-from railbridge.solver.track_lines import track_geometry
+from railbridge.params.scenario import Scenario, TrainModel
+from railbridge.solver.trains import TRAIN_MODELS
 from railbridge.structure.model import Structure
-from railbridge.vehicle import moving_forces_from_train, train_from_config
-from railbridge.vehicle.catalog import resolve_vehicle, vehicle_kind
+from railbridge.structure.track_lines import track_geometry
+from railbridge.track.reduced import blend_weight
 
 __all__ = [
     "LOWPASS_HZ",
     "STATION_STEP_M",
     "Components",
-    "Passage",
     "QuasiStaticModel",
+    "RecordedPassage",
     "bearing_terms",
     "components",
     "correction",
@@ -76,7 +75,7 @@ STATION_STEP_M = 0.1
 
 
 @dataclass(frozen=True)
-class Passage:
+class RecordedPassage:
     """What the record says of the train: axle offsets (≤ 0 behind the leading axle), static
     axle loads, speed and the time its last axle left the bridge end; and where the bridge
     starts and ends."""
@@ -110,22 +109,20 @@ class Passage:
 
 def passage_of(
     scenario: Scenario, exit_time_s: float, speed_km_per_h: float | None, n_cars: int | None
-) -> Passage:
+) -> RecordedPassage:
     """The passage of ``scenario``'s train (``n_cars`` and speed replaced where measured)."""
     cfg = scenario.train
     if n_cars is not None:
         cfg = cfg.model_copy(update={"n_cars": int(n_cars)})
     if speed_km_per_h is not None:
         cfg = cfg.model_copy(update={"speed_km_per_h": float(speed_km_per_h)})
-    if vehicle_kind(cfg.vehicle) == "moving_force":
-        mf = resolve_vehicle(cfg.vehicle)
-    else:
-        mf = moving_forces_from_train(train_from_config(cfg))
+    # the forward model carries the train's weight as moving forces
+    consist = TRAIN_MODELS[TrainModel.MOVING_FORCE].consist(cfg)
     geo = span_geometry(scenario.bridge)
-    return Passage(
-        axle_offsets_m=np.asarray(mf.axle_offsets_m, float),
-        axle_loads_N=np.asarray(mf.axle_loads_N, float),
-        speed_m_per_s=cfg.speed_km_per_h / 3.6,
+    return RecordedPassage(
+        axle_offsets_m=consist.axle_offsets_m,
+        axle_loads_N=consist.axle_loads_N,
+        speed_m_per_s=cfg.speed_m_per_s,
         exit_time_s=float(exit_time_s),
         bridge_start_m=float(np.min(geo.girder_start_m)),
         bridge_end_m=float(np.max(geo.girder_end_m)),
@@ -230,13 +227,15 @@ def structure_model(
 def _blend(scenario: Scenario, structure: Structure, x: NDArray) -> NDArray:
     """The FE rails' share α(x) of a wheel's load (1 on the bridge; the reduced track
     carries the rest on the approaches)."""
-    if scenario.track.model is TrackModel.NONE:
+    if structure.full.rail_nodes is None:  # no rails: the wheels load the girders directly
         return np.ones_like(x)
     lo, hi = structure.full.wheel_range_m
     return blend_weight(x, lo, hi, scenario.track.fe_blend_length_m)
 
 
-def _train_signals(x_m: NDArray, lines: NDArray, passage: Passage, time_s: NDArray) -> NDArray:
+def _train_signals(
+    x_m: NDArray, lines: NDArray, passage: RecordedPassage, time_s: NDArray
+) -> NDArray:
     """Σ_axles P_a line(x_a(t)) of every line (columns of ``lines`` on ``x_m``),
     low-passed: (n_lines, n_t)."""
     x = passage.axle_positions(time_s)
@@ -256,7 +255,7 @@ class Components:
     term2: NDArray  # D²YS (n_s, n_t)
 
 
-def components(model: QuasiStaticModel, passage: Passage, time_s: NDArray) -> Components:
+def components(model: QuasiStaticModel, passage: RecordedPassage, time_s: NDArray) -> Components:
     """The passage's signals of every line set, in one sweep over the axles; d²/dt² by
     central differences of the low-passed signals."""
     sets = (model.lines, model.bearing_lines, model.inertia_lines, model.inertia_bearing_lines)
@@ -299,7 +298,7 @@ def force_factor(model: QuasiStaticModel, k: NDArray) -> NDArray:
 
 
 def signals(
-    model: QuasiStaticModel, passage: Passage, time_s: NDArray, k: NDArray | None = None
+    model: QuasiStaticModel, passage: RecordedPassage, time_s: NDArray, k: NDArray | None = None
 ) -> NDArray:
     """Low-passed quasi-static response (n_ch, n_t) of every channel to the passage, with
     bearing springs ``k`` (n_s,) (default: the model's own), in the channels' units."""

@@ -36,8 +36,8 @@ from numpy.typing import NDArray
 
 from railbridge.identify.influence import (
     LOWPASS_HZ,
-    Passage,
     QuasiStaticModel,
+    RecordedPassage,
     bearing_terms,
     components,
     force_factor,
@@ -53,12 +53,12 @@ from railbridge.params.scenario import Scenario
 
 __all__ = [
     "LOWPASS_HZ",
-    "Passage",
     "QuasiStaticEvidence",
     "QuasiStaticFeatures",
     "QuasiStaticMap",
     "QuasiStaticModel",
     "QuasiStaticUncertainty",
+    "RecordedPassage",
     "design_features",
     "design_map",
     "measured_features",
@@ -151,7 +151,7 @@ def estimate_noise_sd(y: NDArray) -> NDArray:
 
 def measured_features(
     model: QuasiStaticModel,
-    passage: Passage,
+    passage: RecordedPassage,
     time_s: NDArray,
     data: NDArray,
     noise_sd: NDArray,
@@ -253,7 +253,7 @@ class QuasiStaticEvidence:
 
     channels: tuple[Channel, ...]
     index: NDArray  # the channels' rows in the measurement
-    passage: Passage
+    passage: RecordedPassage
     features: QuasiStaticFeatures
     model: QuasiStaticModel
     uncertainty: QuasiStaticUncertainty
@@ -290,7 +290,7 @@ class QuasiStaticEvidence:
         return QuasiStaticMap(self.features, self.predicted, self.uncertainty, self.model_rel)
 
 
-def measurement_passage(measurement: Measurement, scenario: Scenario) -> Passage:
+def measurement_passage(measurement: Measurement, scenario: Scenario) -> RecordedPassage:
     """The passage a measurement records: ``scenario``'s train with the measured car count
     and speed, timed by the measured exit."""
     return passage_of(
@@ -336,7 +336,7 @@ def quasi_static_evidence(
 
 
 def design_features(
-    model: QuasiStaticModel, passage: Passage, noise_ratio: float
+    model: QuasiStaticModel, passage: RecordedPassage, noise_ratio: float
 ) -> QuasiStaticFeatures:
     """The features an intact passage would give with sensor noise ``noise_ratio`` × each
     channel's RMS over the passage window (for a map made before any measurement)."""
@@ -386,7 +386,7 @@ class QuasiStaticMap:
 
 def design_map(
     model: QuasiStaticModel,
-    passage: Passage,
+    passage: RecordedPassage,
     spring_stiffness_N_per_m: NDArray,
     noise_ratio: float,
     unc: QuasiStaticUncertainty | None = None,

@@ -9,9 +9,13 @@ from pathlib import Path
 import numpy as np
 
 from railbridge.bearing.types import DAMAGE_CASES
+from railbridge.identify.api import MIN_MODAL_SNR
 from railbridge.identify.design import Identifiability
+from railbridge.identify.figures import posterior_figure, quasi_static_figure
 from railbridge.identify.inverse import INTACT_BELOW
 from railbridge.identify.quasistatic import LOWPASS_HZ
+from railbridge.outputs import atomic_path
+from railbridge.params.units import km_per_h
 
 __all__ = [
     "REPORT_FILES",
@@ -54,7 +58,6 @@ def design_lines(design: Identifiability) -> list[str]:
 
 def identification_lines(ident) -> list[str]:
     """The verdict and the modes, as Markdown."""
-    from railbridge.identify.api import MIN_MODAL_SNR
 
     v, m = ident.verdict, ident.measurement
     lines = [f"# Bearing identification: {m.path.name}", ""]
@@ -143,7 +146,7 @@ def quasi_static_lines(ident) -> list[str]:
     lines = [
         "",
         f"## Quasi-static features (low-passed at {LOWPASS_HZ:g} Hz, {qs.passage.axle_loads_N.size}"
-        f" axles at {3.6 * qs.passage.speed_m_per_s:g} km/h)",
+        f" axles at {km_per_h(qs.passage.speed_m_per_s):g} km/h)",
         "",
         f"Amplitude against the intact prediction; the verdict's hypothesis with the train's "
         f"weight scaled by s = {s:.3f}.",
@@ -215,8 +218,6 @@ REPORT_FILES = ("identification.md", "identification.json", "posterior.png", "qu
 def write_report(ident, out_dir: Path) -> list[Path]:
     """identification.md, identification.json, posterior.png (and quasi_static.png when a
     displacement or force channel covers the passage) in ``out_dir``."""
-    from railbridge.identify.figures import posterior_figure, quasi_static_figure
-    from railbridge.outputs import atomic_path
 
     out_dir.mkdir(parents=True, exist_ok=True)
     md, js, png, qs = (out_dir / n for n in REPORT_FILES)

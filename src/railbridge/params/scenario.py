@@ -19,7 +19,8 @@ from typing import Annotated, Literal
 from pydantic import Field, model_validator
 
 from railbridge.params.base import Fraction, NonNegativeFloat, PoissonRatio, PositiveFloat, _Record
-from railbridge.params.vehicle_file import VehicleSpec
+from railbridge.params.units import m_per_s
+from railbridge.params.vehicle_schema import VehicleSpec
 
 __all__ = [
     "BallastConfig",
@@ -149,8 +150,8 @@ class TrainConfig(_Record):
 
     @property
     def speed_m_per_s(self) -> float:
-        """Speed in m/s (the only place km/h is converted)."""
-        return self.speed_km_per_h / 3.6
+        """Speed in m/s (:func:`railbridge.params.units.m_per_s`)."""
+        return m_per_s(self.speed_km_per_h)
 
 
 class BallastConfig(_Record):

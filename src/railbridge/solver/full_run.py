@@ -10,8 +10,8 @@ Per step:
 2. solve the structure under the *previous* contact forces placed at the new wheel
    positions: u⁰ (the only sparse solve of the step);
 3. Newton on the vertical forces P (Hertz): rail displacement w = w⁰ − A ΔP with
-   A = B K_eff⁻¹ Bᵀ per wheelset (:mod:`railbridge.solver.track_lines`), plus the reduced
-   track and the blend compliance (:mod:`railbridge.solver.reduced_track`);
+   A = B K_eff⁻¹ Bᵀ per wheelset (:mod:`railbridge.structure.track_lines`), plus the reduced
+   track and the blend compliance (:mod:`railbridge.track.reduced`);
 4. lateral forces from creepages (Kalker + Shen–Hedrick–Elkins), flange contact and the
    normal force's lateral component (:mod:`railbridge.contact.wheel_rail`), explicit in the
    rail's lateral motion;
@@ -37,10 +37,10 @@ from railbridge.contact.wheel_rail import WheelRailLaw, reference_constants, whe
 from railbridge.errors import NumericalError
 from railbridge.irregularity.samples import IrregularitySample
 from railbridge.solver.kernels import hertz_newton
-from railbridge.solver.reduced_track import RailSupport, blend_weight
 from railbridge.solver.structural import NewmarkState, StructuralNewmark
-from railbridge.solver.track_lines import TrackGeometry
 from railbridge.solver.zhai import ZhaiState, zhai_predict
+from railbridge.structure.track_lines import TrackGeometry
+from railbridge.track.reduced import RailSupport, blend_weight
 from railbridge.vehicle import (
     build_vehicle_system,
     contact_point_transfer,

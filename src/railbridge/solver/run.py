@@ -6,10 +6,12 @@
     from railbridge.solver.run import run_scenario
     ds = run_scenario(load_scenario("my.toml"))
 
-It reads as a pipeline: build the structure → build the train (its model's entry in
-:data:`railbridge.solver.trains.TRAIN_MODELS`) → plan the run → simulate → assemble the
-labelled result and its indicators (:func:`railbridge.results.assemble_result`, which
-states its filters in the result's attrs).
+It reads as a pipeline: check and resolve the scenario (:func:`railbridge.solver.preflight.
+preflight`, which gives the :class:`~railbridge.solver.setup.Setup`: passage, bearings,
+plan) → build the structure → put the train on it (its model's entry in
+:data:`railbridge.solver.trains.TRAIN_MODELS`) → simulate → assemble the labelled result
+and its indicators (:func:`railbridge.results.assemble_result`, which states its filters in
+the result's attrs).
 """
 
 from __future__ import annotations
@@ -23,24 +25,26 @@ import xarray as xr
 from railbridge.indicators import verdict_attrs, without_not_produced
 from railbridge.irregularity.build import track_irregularity
 from railbridge.irregularity.samples import IrregularitySample
+from railbridge.params import scenario_from_dict
 from railbridge.params.scenario import Scenario
 from railbridge.results import assemble_result, validity_warnings
-from railbridge.solver.preflight import RunPlan, irregularity_path, plan_run, preflight
+from railbridge.solver.passage import Passage
+from railbridge.solver.preflight import irregularity_path, preflight
+from railbridge.solver.setup import RunPlan
 from railbridge.solver.structural import StructuralNewmark
-from railbridge.solver.track_lines import track_geometry
-from railbridge.solver.trains import TRAIN_MODELS, RunContext
+from railbridge.solver.trains import RunContext
 from railbridge.structure.model import Structure, build_structure
+from railbridge.structure.track_lines import track_geometry
+from railbridge.vehicle.definitions import vehicle_definition
 
 __all__ = ["run_scenario", "with_vehicle"]
 
 _PROGRESS_EVERY = 500
 
 
-def _irregularity(
-    scenario: Scenario, plan: RunPlan, axle_offsets: np.ndarray
-) -> IrregularitySample | None:
+def _irregularity(scenario: Scenario, plan: RunPlan, passage: Passage) -> IrregularitySample | None:
     """The seeded sample, profile file and defects under the whole train's path."""
-    x0, length = irregularity_path(plan, axle_offsets, scenario.train.speed_m_per_s)
+    x0, length = irregularity_path(plan, passage.axle_offsets_m, passage.speed_m_per_s)
     return track_irregularity(
         scenario.irregularity, seed=scenario.run.seed, x0_m=x0, length_m=length
     )
@@ -49,7 +53,7 @@ def _irregularity(
 def with_vehicle(scenario: Scenario, vehicle: Any) -> Scenario:
     """``scenario`` with ``[train] vehicle`` replaced by a vehicle object or definition.
 
-    ``vehicle`` is a :class:`~railbridge.vehicle.params.Vehicle`, a
+    ``vehicle`` is a :class:`~railbridge.vehicle.records.Vehicle`, a
     :class:`~railbridge.vehicle.simple.SprungMass`, a
     :class:`~railbridge.vehicle.simple.MovingForceTrain`, a vehicle-file table (dict), a
     library name, or a formation: a list of (vehicle, count) or (vehicle, count, car length)
@@ -61,8 +65,6 @@ def with_vehicle(scenario: Scenario, vehicle: Any) -> Scenario:
     InputError
         A definition the vehicle-file schema refuses.
     """
-    from railbridge.params import scenario_from_dict
-    from railbridge.vehicle.files import vehicle_definition
 
     def definition(obj: Any) -> Any:
         return obj if isinstance(obj, str | dict) else vehicle_definition(obj)
@@ -119,12 +121,11 @@ def run_scenario(
     """
     if vehicle is not None:
         scenario = with_vehicle(scenario, vehicle)
-    preflight(scenario, max_memory_bytes=max_memory_bytes)
+    setup = preflight(scenario, max_memory_bytes=max_memory_bytes).setup
     if structure is None:
-        structure = build_structure(scenario)
-    model = TRAIN_MODELS[scenario.train.model]
-    train = model.build(scenario, structure)
-    plan = plan_run(scenario, train.axle_offsets_m)
+        structure = build_structure(scenario, setup.bearings)
+    model, plan = setup.train_model, setup.plan
+    train = model.build(scenario, setup.passage, structure)
     integrator = StructuralNewmark(
         structure.mass, structure.damping, structure.stiffness, scenario.run.time_step_s
     )
@@ -145,32 +146,29 @@ def run_scenario(
         fe_range_m=structure.full.wheel_range_m,
         leading_axle_start_m=plan.leading_axle_start_m,
         n_steps=plan.n_steps,
-        irregularity=_irregularity(scenario, plan, train.axle_offsets_m),
+        irregularity=_irregularity(scenario, plan, setup.passage),
         progress=report,
     )
     report(0)  # set-up done
     history = model.simulate(train, context)
     result = assemble_result(history, structure, scenario, plan.decimate)
-    result = _with_passage_times(result, structure, plan, train.axle_offsets_m, scenario)
-    result = without_not_produced(result, scenario.train.model.value)
-    result.attrs.update(
-        verdict_attrs(result, scenario.track.model.value, scenario.train.model.value)
-    )
+    result = _with_passage_times(result, structure, setup.passage)
+    not_produced = model.not_produced
+    result = without_not_produced(result, scenario.train.model.value, not_produced)
+    result.attrs.update(verdict_attrs(result, setup.track_builder.BALLASTED, not_produced))
     # where the run leaves the model's validity, said in the result and by the command line
     result.attrs["validity_warnings"] = "\n".join(validity_warnings(result))
     return result
 
 
-def _with_passage_times(
-    ds: xr.Dataset, structure: Structure, plan: RunPlan, offsets: np.ndarray, scenario: Scenario
-) -> xr.Dataset:
+def _with_passage_times(ds: xr.Dataset, structure: Structure, passage: Passage) -> xr.Dataset:
     """Add when the leading axle enters and the last axle leaves each span (girder ends), so
     histories can be aligned with other tools or measurements."""
     geo = structure.full.geometry
-    v = scenario.train.speed_m_per_s
-    last = float(np.min(offsets))
-    entry = (np.asarray(geo.girder_start_m) - plan.leading_axle_start_m) / v
-    leave = (np.asarray(geo.girder_end_m) - plan.leading_axle_start_m - last) / v
+    v = passage.speed_m_per_s
+    last = float(np.min(passage.axle_offsets_m))
+    entry = (np.asarray(geo.girder_start_m) - passage.start_m) / v
+    leave = (np.asarray(geo.girder_end_m) - passage.start_m - last) / v
     ds["span_entry_time"] = xr.DataArray(
         entry,
         dims=("span",),
@@ -181,5 +179,5 @@ def _with_passage_times(
         dims=("span",),
         attrs={"units": "s", "long_name": "time the last axle leaves the girder's end"},
     )
-    ds.attrs["leading_axle_start_m"] = plan.leading_axle_start_m
+    ds.attrs["leading_axle_start_m"] = passage.start_m
     return ds

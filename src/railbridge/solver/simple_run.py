@@ -24,8 +24,8 @@ from numpy.typing import NDArray
 
 from railbridge.errors import NumericalError
 from railbridge.solver.structural import NewmarkState, StructuralNewmark, observation_rows
-from railbridge.solver.track_lines import TrackGeometry
 from railbridge.solver.zhai import ZhaiState, zhai_predict
+from railbridge.structure.track_lines import TrackGeometry
 from railbridge.vehicle.static import GRAVITY_M_PER_S2
 
 __all__ = ["SimpleHistory", "simulate_simple"]

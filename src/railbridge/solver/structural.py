@@ -6,7 +6,7 @@ unconditionally stable and adds no numerical damping; its effective stiffness
 
 .. math:: K_\text{eff} = K + \frac{\gamma}{\beta\Delta t} C + \frac{1}{\beta\Delta t^2} M
 
-is constant, so it is factored once (:mod:`railbridge.solver.factor`: sparse Cholesky by
+is constant, so it is factored once (:mod:`railbridge.fem.factor`: sparse Cholesky by
 CHOLMOD) and every step costs one pair of triangular solves plus two sparse mat-vecs.
 """
 
@@ -19,7 +19,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from numpy.typing import ArrayLike, NDArray
 
-from railbridge.solver.factor import factor_spd
+from railbridge.fem.factor import factor_spd
 from railbridge.solver.kernels import flushed_copy, newmark_finish, newmark_history
 
 __all__ = ["NewmarkState", "StructuralNewmark", "observation_rows"]
@@ -46,7 +46,7 @@ class StructuralNewmark:
     time_step_s
         Constant step Δt.
     method
-        Factorisation of K_eff (:func:`railbridge.solver.factor.factor_spd`): ``"auto"``
+        Factorisation of K_eff (:func:`railbridge.fem.factor.factor_spd`): ``"auto"``
         (CHOLMOD), ``"cholmod"``, ``"banded"`` or ``"superlu"``.
     """
 

@@ -1,21 +1,29 @@
-"""Train models of a run: one (build, simulate) pair per ``train.model``, through one table.
+"""Train models of a run: everything a ``train.model`` means, in one table entry each.
 
-:data:`TRAIN_MODELS` maps each :class:`~railbridge.params.scenario.TrainModel` to
+:data:`TRAIN_MODELS` maps each :class:`~railbridge.params.scenario.TrainModel` to a
+:class:`TrainModelEntry` holding, before anything is built,
 
-* ``build(scenario, structure) -> TrainPart``: the axle positions and the vehicle objects,
-  plus whatever the model checks before any stepping (the full model's wheel–rail law,
-  reduced-track supports and time-step limit);
+* ``vehicle_kinds``: the vehicle kinds the model runs, and whether it takes a formation of
+  ``[[train.cars]]`` or follows profiles and defects (wheel–rail contact);
+* ``consist(train) -> Consist``: the vehicle objects, axle offsets and static axle loads;
+* ``check_time_step(scenario, passage, track)``: the model's own step limit;
+
+and, for the run,
+
+* ``build(scenario, passage, structure) -> TrainPart``: what the model needs on the built
+  structure (the full model's wheel–rail law and reduced-track supports);
 * ``simulate(part, context) -> RunHistory``: the time integration, returning the one history
   record every model shares (:class:`railbridge.results.RunHistory`).
 
-Adding a train model is one entry here and its kernel.
+Adding a train model is one entry here and its kernel; preflight and resolve loop over the
+entry, they do not branch on the model.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 import scipy.sparse as sp
@@ -24,34 +32,63 @@ from numpy.typing import NDArray
 
 from railbridge.contact.hertz import TreadKind, hertz_constant
 from railbridge.contact.wheel_rail import WheelRailLaw
+from railbridge.errors import InputError
 from railbridge.fem import Dof
 from railbridge.irregularity.samples import IrregularitySample
-from railbridge.params.scenario import Scenario, TrackModel, TrainModel
+from railbridge.params.scenario import Scenario, TrainConfig, TrainModel
+from railbridge.params.vehicle_schema import VehicleKind
 from railbridge.results import RunHistory
 from railbridge.solver.full_run import FullRunSetup, simulate_full
-from railbridge.solver.reduced_track import RailSupport, boef_support
+from railbridge.solver.passage import Consist, Passage
 from railbridge.solver.simple_run import simulate_simple
 from railbridge.solver.structural import StructuralNewmark
-from railbridge.solver.track_lines import TrackGeometry
 from railbridge.structure.model import Structure
+from railbridge.structure.track_lines import TrackGeometry
+from railbridge.track.builder import TrackBuilder
 from railbridge.track.rail import rail_by_name
+from railbridge.track.reduced import RailSupport, boef_support
 from railbridge.vehicle import moving_forces_from_train, train_from_config
 from railbridge.vehicle.catalog import resolve_vehicle, vehicle_kind
 from railbridge.vehicle.static import GRAVITY_M_PER_S2
 
-__all__ = ["TRAIN_MODELS", "RunContext", "TrainModelEntry", "TrainPart"]
+__all__ = [
+    "MAX_OMEGA_DT",
+    "MIN_STEPS_PER_PERIOD",
+    "TRAIN_MODELS",
+    "RunContext",
+    "TrainModelEntry",
+    "TrainPart",
+    "check_full_time_step",
+    "wheel_rail_law",
+]
 
 IRREGULARITY_RAMP_M = 10.0
+#: Largest Ω = ω_max Δt accepted for the explicit subsystems (Zhai's limit is 2; 1 keeps the
+#: period error of the stiffest contact mode below ~2 %).
+MAX_OMEGA_DT = 1.0
+#: Time steps per period of the highest frequency a result claims to resolve (simplified
+#: models): 10 keeps the Newmark period error below 3 % (Bathe, *Finite Element
+#: Procedures*, 2014, Fig. 9.3).
+MIN_STEPS_PER_PERIOD = 10
+#: Lowest frequency up to which the deck acceleration is evaluated (EN 1990 A2.4.4.2.1).
+DECK_ACCELERATION_MIN_HZ = 30.0
 
 
 @dataclass(frozen=True)
 class TrainPart:
-    """A built train: axle offsets (≤ 0, leading axle 0) and the model's own objects."""
+    """A train ready to run on a built structure: its passage and the model's own objects."""
 
-    axle_offsets_m: NDArray
-    vehicle: Any  # Train | MovingForceTrain | SprungMass
+    passage: Passage
     law: WheelRailLaw | None = None
     supports: tuple[RailSupport, RailSupport] | None = None
+
+    @property
+    def axle_offsets_m(self) -> NDArray:
+        return self.passage.axle_offsets_m
+
+    @property
+    def vehicle(self):
+        return self.passage.vehicle
 
 
 @dataclass(frozen=True)
@@ -71,13 +108,24 @@ class RunContext:
 
 @dataclass(frozen=True)
 class TrainModelEntry:
-    """The two functions of one train model (module docstring)."""
+    """What one train model is and does (module docstring)."""
 
-    build: Callable[[Scenario, Structure], TrainPart]
+    vehicle_kinds: tuple[VehicleKind, ...]
+    consist: Callable[[TrainConfig], Consist]
+    check_time_step: Callable[[Scenario, Passage, type[TrackBuilder]], None]
+    build: Callable[[Scenario, Passage, Structure], TrainPart]
     simulate: Callable[[TrainPart, RunContext], RunHistory]
     #: the model's contact forces depend on the track's local compliance, so it needs the
     #: Green's functions (moving forces do not: their loads never change)
     needs_compliance: bool = True
+    #: it takes a formation of different cars (``[[train.cars]]``)
+    formations: bool = True
+    #: it has a wheel–rail contact that follows a profile file or defects
+    wheel_rail_contact: bool = False
+    #: it keeps one record per car (moving forces keep one record of zeros)
+    records_cars: bool = True
+    #: indicators it cannot produce (its history holds zeros there): stored as NaN, "n/a"
+    not_produced: tuple[str, ...] = ()
 
 
 # ---- full 35-DOF vehicles
@@ -137,12 +185,55 @@ def wheel_rail_law(scenario: Scenario, train) -> WheelRailLaw:
     )
 
 
-def _build_full(scenario: Scenario, structure: Structure) -> TrainPart:
-    train = train_from_config(scenario.train)
-    on_rails = scenario.track.model is not TrackModel.NONE
+def _static_axle_loads_N(train) -> NDArray:
+    """Static load of every axle of a full train (both wheels)."""
+    return np.asarray(train.static_wheel_loads_N).sum(axis=2).ravel()
+
+
+def _full_consist(cfg: TrainConfig) -> Consist:
+    train = train_from_config(cfg)
+    offsets = np.asarray(train.axle_offsets_m, dtype=float).ravel()
+    return Consist(train, offsets, _static_axle_loads_N(train))
+
+
+def check_full_time_step(dt: float, law: WheelRailLaw, support: RailSupport | None, train) -> None:
+    """Refuse a time step above the explicit subsystems' accuracy limit (exit status 2).
+
+    The stiffest explicit mode is the wheel on its linearised Hertz spring, k_H = (3/2)
+    P0^{1/3} / G (Zhai, *Vehicle–Track Coupled Dynamics*, 2020, §3), over the rail
+    support's effective mass; the limit is Ω = ω_max Δt ≤ :data:`MAX_OMEGA_DT`. The Hertz
+    spring dominates ω (k_H ≈ 1.4e9 N/m against a rail support of ≈ 1e8 N/m), so the
+    track's closed-form support bound gives a limit within a few % of the FE one.
+    """
+    p0 = float(np.mean(train.static_wheel_loads_N))
+    k_hertz = 1.5 * p0 ** (1 / 3) / law.hertz_constant_m_per_N23
+    m_wheel = 0.5 * min(car.wheelset.mass_kg for car, _ in train.cars)  # the lightest: ω max
+    omegas = [math.sqrt(2.0 * k_hertz / (2.0 * m_wheel))]
+    if support is not None:
+        omegas.append(math.sqrt((support.stiffness_N_per_m + k_hertz) / support.mass_kg))
+    limit = MAX_OMEGA_DT / max(omegas)
+    if dt > limit:
+        raise InputError(
+            f"[run] time_step_s = {dt:g} s is above the accuracy limit {limit:.3g} s of the "
+            f"explicit wheel-rail/rail-support integration (ω_max = {max(omegas):.0f} rad/s, "
+            f"Ω = ω Δt ≤ {MAX_OMEGA_DT:g}); allowed: time_step_s <= {limit:.3g}"
+        )
+
+
+def _check_full(scenario: Scenario, passage: Passage, track: type[TrackBuilder]) -> None:
+    check_full_time_step(
+        scenario.run.time_step_s,
+        wheel_rail_law(scenario, passage.vehicle),
+        track.closed_form_support(scenario.track),
+        passage.vehicle,
+    )
+
+
+def _build_full(scenario: Scenario, passage: Passage, structure: Structure) -> TrainPart:
+    on_rails = structure.full.rail_nodes is not None
     supports = rail_supports(scenario, structure) if on_rails else None
-    law = wheel_rail_law(scenario, train)  # its time-step limit: preflight, before the build
-    return TrainPart(np.asarray(train.axle_offsets_m).ravel(), train, law, supports)
+    law = wheel_rail_law(scenario, passage.vehicle)  # its step limit: preflight, before the build
+    return TrainPart(passage, law, supports)
 
 
 def _simulate_full(part: TrainPart, ctx: RunContext) -> RunHistory:
@@ -179,19 +270,75 @@ def _simulate_full(part: TrainPart, ctx: RunContext) -> RunHistory:
 # ---- simplified vehicles: each axle as two wheels carrying half its force
 
 
-def _build_moving_force(scenario: Scenario, structure: Structure) -> TrainPart:
-    cfg = scenario.train
-    if vehicle_kind(cfg.vehicle) == "moving_force":  # a load model of its own (HSLM-A, a file)
+def _moving_force_consist(cfg: TrainConfig) -> Consist:
+    if vehicle_kind(cfg.vehicle) is VehicleKind.AXLE_LOADS:  # a load model (HSLM-A, a file)
         mf = resolve_vehicle(cfg.vehicle)
     else:  # the static axle loads of a full vehicle
         mf = moving_forces_from_train(train_from_config(cfg))
-    return TrainPart(np.asarray(mf.axle_offsets_m), mf)
+    return Consist(
+        mf, np.asarray(mf.axle_offsets_m, dtype=float), np.asarray(mf.axle_loads_N, dtype=float)
+    )
 
 
-def _build_sprung_mass(scenario: Scenario, structure: Structure) -> TrainPart:
-    cfg = scenario.train
+def _sprung_mass_consist(cfg: TrainConfig) -> Consist:
     sm = resolve_vehicle(cfg.vehicle)
-    return TrainPart(-cfg.car_length_m * np.arange(cfg.n_cars), sm)
+    offsets = -cfg.car_length_m * np.arange(cfg.n_cars)
+    return Consist(sm, offsets, np.full(offsets.size, sm.sprung_mass_kg * GRAVITY_M_PER_S2))
+
+
+def _first_bending_Hz(scenario: Scenario) -> float:
+    """f₁ = (π / 2L²) √(EI / m) of a simply supported span (the girder alone)."""
+    b = scenario.bridge
+    ei = b.youngs_modulus_Pa * b.vertical_second_moment_m4
+    return math.pi / (2.0 * b.span_length_m**2) * math.sqrt(ei / b.mass_per_length_kg_per_m)
+
+
+def _check_simple_time_step(
+    scenario: Scenario, passage: Passage, track: type[TrackBuilder], own: dict[str, float]
+) -> None:
+    """Refuse a time step too coarse for a moving-force or sprung-mass run (exit status 2).
+
+    Two limits: a load must not move more than one element of the line it runs on in a
+    step (the track builder's :meth:`~railbridge.track.builder.TrackBuilder.load_line`), or
+    it skips nodes and the response becomes a train of impulses; and Δt must resolve the
+    highest frequency the result reports, max(30 Hz, 1.5 f₁, f₃ ≈ 9 f₁) for the deck
+    acceleration (EN 1990 A2.4.4.2.1) and the vehicle's ``own`` frequencies, with
+    :data:`MIN_STEPS_PER_PERIOD` steps per period.
+    """
+    dt = scenario.run.time_step_s
+    v = passage.speed_m_per_s
+    element, line = track.load_line(scenario.track)
+    if v * dt > element * (1.0 + 1e-9):  # exactly one element a step is allowed
+        raise InputError(
+            f"[run] time_step_s = {dt:g} s moves the loads {v * dt:.3g} m per step, more than "
+            f"one {line} of {element:g} m at {scenario.train.speed_km_per_h:g} km/h; allowed: "
+            f"time_step_s <= {element / v:.3g}"
+        )
+    f1 = _first_bending_Hz(scenario)
+    # the deck acceleration's band, max(30 Hz, 1.5 f1, f3), with the simply supported f3 =
+    # 9 f1: an upper bound (bearings and piers lower f3), so the limit is on the safe side
+    claims = {"deck acceleration": max(DECK_ACCELERATION_MIN_HZ, 1.5 * f1, 9.0 * f1), **own}
+    what, f_max = max(claims.items(), key=lambda item: item[1])
+    limit = 1.0 / (MIN_STEPS_PER_PERIOD * f_max)
+    if dt > limit:
+        raise InputError(
+            f"[run] time_step_s = {dt:g} s resolves the {what} up to {f_max:.3g} Hz with fewer "
+            f"than {MIN_STEPS_PER_PERIOD} steps per period; allowed: time_step_s <= {limit:.3g}"
+        )
+
+
+def _check_moving_force(scenario: Scenario, passage: Passage, track: type[TrackBuilder]) -> None:
+    _check_simple_time_step(scenario, passage, track, {})
+
+
+def _check_sprung_mass(scenario: Scenario, passage: Passage, track: type[TrackBuilder]) -> None:
+    sm = passage.vehicle
+    own = math.sqrt(sm.stiffness_N_per_m / sm.sprung_mass_kg) / (2 * math.pi)
+    _check_simple_time_step(scenario, passage, track, {"sprung mass": own})
+
+
+def _build_simple(scenario: Scenario, passage: Passage, structure: Structure) -> TrainPart:
+    return TrainPart(passage)
 
 
 def _simple_history(part: TrainPart, ctx: RunContext, loads: NDArray, carbody, **kw):
@@ -205,7 +352,7 @@ def _simple_history(part: TrainPart, ctx: RunContext, loads: NDArray, carbody, *
         ctx.integrator,
         ctx.geometry,
         axle_offsets_m=offsets,
-        speed_m_per_s=ctx.scenario.train.speed_m_per_s,
+        speed_m_per_s=part.passage.speed_m_per_s,
         front_start_m=ctx.leading_axle_start_m,
         n_steps=ctx.n_steps,
         observe=ctx.observe,
@@ -252,11 +399,49 @@ def _simulate_sprung_mass(part: TrainPart, ctx: RunContext) -> RunHistory:
     )
 
 
-#: One (build, simulate) pair per train model (module docstring).
+#: One entry per train model (module docstring).
 TRAIN_MODELS: dict[TrainModel, TrainModelEntry] = {
-    TrainModel.FULL: TrainModelEntry(_build_full, _simulate_full),
-    TrainModel.MOVING_FORCE: TrainModelEntry(
-        _build_moving_force, _simulate_moving_force, needs_compliance=False
+    TrainModel.FULL: TrainModelEntry(
+        vehicle_kinds=(VehicleKind.FULL,),
+        consist=_full_consist,
+        check_time_step=_check_full,
+        build=_build_full,
+        simulate=_simulate_full,
+        wheel_rail_contact=True,
     ),
-    TrainModel.SPRUNG_MASS: TrainModelEntry(_build_sprung_mass, _simulate_sprung_mass),
+    # a moving-force run takes a full vehicle's static axle loads too
+    TrainModel.MOVING_FORCE: TrainModelEntry(
+        vehicle_kinds=(VehicleKind.AXLE_LOADS, VehicleKind.FULL),
+        consist=_moving_force_consist,
+        check_time_step=_check_moving_force,
+        build=_build_simple,
+        simulate=_simulate_moving_force,
+        needs_compliance=False,
+        records_cars=False,
+        # no vehicle and no lateral force
+        not_produced=(
+            "max_derailment_factor",
+            "max_wheel_unloading_rate",
+            "max_wheelset_lateral_force",
+            "max_carbody_vertical_acceleration",
+            "max_carbody_lateral_acceleration",
+            "max_carbody_vertical_acceleration_cog",
+            "max_carbody_lateral_acceleration_cog",
+        ),
+    ),
+    TrainModel.SPRUNG_MASS: TrainModelEntry(
+        vehicle_kinds=(VehicleKind.SPRUNG_MASS,),
+        consist=_sprung_mass_consist,
+        check_time_step=_check_sprung_mass,
+        build=_build_simple,
+        simulate=_simulate_sprung_mass,
+        formations=False,
+        # no lateral dynamics
+        not_produced=(
+            "max_derailment_factor",
+            "max_wheelset_lateral_force",
+            "max_carbody_lateral_acceleration",
+            "max_carbody_lateral_acceleration_cog",
+        ),
+    ),
 }

@@ -17,7 +17,7 @@ import scipy.sparse as sp
 import xarray as xr
 from numpy.typing import NDArray
 
-from railbridge.bearing import bearing_elements, reference_frequency
+from railbridge.bearing import BearingSet, bearing_set
 from railbridge.fem import (
     Dof,
     Modes,
@@ -267,16 +267,26 @@ def _rayleigh_modes(
     )
 
 
-def build_structure(scenario: Scenario) -> Structure:
+def build_structure(scenario: Scenario, bearings: BearingSet | None = None) -> Structure:
     """Assemble the reduced, damped track–bridge system of ``scenario``.
 
-    The girders and piers get Rayleigh damping α M + β K with ζ = ``bridge.damping_ratio`` at
-    f₁ and f₂, the lowest vertical girder modes of the first and second bending order
+    ``bearings``: the bearing set of the run (:func:`railbridge.solver.setup.resolve`);
+    default: the scenario's own, at its train's loading frequency.
+
+    The girders and piers get Rayleigh damping α M + β K with ζ = ``bridge.damping_ratio``
+    at f₁ and f₂, the lowest vertical girder modes of the first and second bending order
     (:func:`_rayleigh_modes`; for the default span 5.23 and 18.57 Hz).
     """
-    omega = reference_frequency(scenario.bearings, scenario.train)
-    elements = bearing_elements(scenario.bearings, scenario.bridge, scenario.damage, omega)
-    full = assemble_full_model(scenario.track, scenario.bridge, elements)
+    if bearings is None:
+        train = scenario.train
+        bearings = bearing_set(
+            scenario.bearings,
+            scenario.bridge,
+            scenario.damage,
+            train.speed_m_per_s,
+            train.car_length_m,
+        )
+    full = assemble_full_model(scenario.track, scenario.bridge, bearings.elements)
     red = full.reduction
     k = red.matrix(full.stiffness)
     m = red.matrix(full.mass)

@@ -15,10 +15,11 @@ import numpy as np
 import xarray as xr
 
 from railbridge import __version__
+from railbridge.fingerprint import code_fingerprint
 from railbridge.outputs import atomic_path
 from railbridge.params import scenario_to_toml
 from railbridge.study.execute import case_path, cases_folder, failed_path
-from railbridge.study.plan import StudyPlan, code_fingerprint, coordinate_name
+from railbridge.study.plan import StudyPlan, coordinate_name
 
 __all__ = ["combine_study", "write_combined"]
 

@@ -22,9 +22,7 @@ from __future__ import annotations
 
 import contextlib
 import json
-import logging
 import os
-import re
 import socket
 import time
 import tomllib
@@ -36,15 +34,17 @@ from typing import Literal
 import xarray as xr
 
 from railbridge import __version__
+from railbridge.cluster import dask_client
 from railbridge.errors import InputError
+from railbridge.fingerprint import code_fingerprint
 from railbridge.outputs import atomic_path, prepare_out_dir
 from railbridge.params import scenario_from_dict
-from railbridge.results import write_result
+from railbridge.results import check_schema, write_result
+from railbridge.solver.run import run_scenario
 from railbridge.study.lock import claim, claim_path, holder, release
-from railbridge.study.plan import StudyPlan, code_fingerprint
+from railbridge.study.plan import StudyPlan
 
 __all__ = [
-    "WORKER_ENV",
     "CaseOutcome",
     "CaseRun",
     "StudyOutcome",
@@ -52,20 +52,10 @@ __all__ = [
     "cases_folder",
     "check_cached_case",
     "compute_case",
-    "dask_client",
     "failed_path",
     "read_log",
     "run_cases",
 ]
-
-#: Environment of local Dask workers: one BLAS/OpenMP thread each, so N single-threaded
-#: workers on N cores do not oversubscribe them (set before NumPy is imported there).
-WORKER_ENV: dict[str, str] = {
-    "OMP_NUM_THREADS": "1",
-    "OPENBLAS_NUM_THREADS": "1",
-    "MKL_NUM_THREADS": "1",
-    "NUMEXPR_NUM_THREADS": "1",
-}
 
 Status = Literal["cached", "invalid", "computed", "failed"]
 
@@ -122,7 +112,6 @@ def check_cached_case(path: str | Path, digest: str) -> str | None:
     It must open as NetCDF, conform to the result schema
     (:func:`railbridge.results.check_schema`) and carry ``study_case_hash = digest``.
     """
-    from railbridge.results import check_schema
 
     try:
         with xr.open_dataset(path, engine="h5netcdf") as ds:
@@ -166,8 +155,6 @@ def compute_case(scenario_toml: str, client_version: str, client_code: str) -> C
         msg = "worker's railbridge source differs from the client's (code fingerprint)"
         return CaseRun(False, msg, 0.0, worker)
     try:
-        from railbridge.solver.run import run_scenario  # imported on the worker
-
         scenario = scenario_from_dict(tomllib.loads(scenario_toml), source="case")
         ds = run_scenario(scenario)
     except Exception as exc:  # reported per case by design (issue 6)
@@ -306,60 +293,6 @@ def _await_held(plan: StudyPlan, held: list[str], rec: _Recorder, poll_s: float)
 def _claim_held(rec: _Recorder, digest: str) -> bool:
     """Whether a live process other than this one holds the case's claim."""
     return holder(claim_path(rec.cases_dir, digest)) is not None
-
-
-@contextlib.contextmanager
-def dask_client(workers: int, scheduler: str | None):
-    """A Dask client: a local cluster of ``workers`` single-threaded processes (with
-    :data:`WORKER_ENV`), or the existing scheduler at ``scheduler``; closed on exit.
-
-    Raises
-    ------
-    InputError
-        If ``scheduler`` cannot be reached.
-    """
-    from distributed import Client, LocalCluster
-
-    cluster = None
-    if scheduler is None:
-        cluster = LocalCluster(
-            n_workers=workers,
-            threads_per_worker=1,
-            processes=True,
-            env=WORKER_ENV,
-            dashboard_address=None,
-            silence_logs=logging.ERROR,
-        )
-        client = Client(cluster)
-    else:
-        _probe_scheduler(scheduler)
-        try:
-            client = Client(scheduler, timeout="15s")
-        except (OSError, TimeoutError, ValueError) as exc:
-            raise InputError(
-                f"--scheduler {scheduler}: cannot connect ({_one_line(exc)})"
-            ) from None
-    try:
-        yield client
-    finally:
-        client.close()
-        if cluster is not None:
-            cluster.close()
-
-
-def _probe_scheduler(address: str) -> None:
-    """Refuse at once a ``tcp://host:port`` where nothing listens: Dask's client would retry
-    for its whole timeout (15 s) before saying so. Other schemes go to the client as given."""
-    m = re.fullmatch(r"(?:tcp://)?(\[[^\]]+\]|[^:/\[\]]+):(\d+)", address.strip())
-    if m is None:
-        return
-    host, port = m.group(1).strip("[]"), int(m.group(2))
-    try:
-        socket.create_connection((host, port), timeout=5.0).close()
-    except ConnectionRefusedError as exc:
-        raise InputError(f"--scheduler {address}: cannot connect ({exc.strerror})") from None
-    except OSError:
-        return  # a slow or filtered network: the client's own timeout decides
 
 
 def _run_dask(

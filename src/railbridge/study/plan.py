@@ -10,17 +10,16 @@ install whose physics changed without a version bump — is never reused.
 
 from __future__ import annotations
 
-import functools
 import hashlib
 import itertools
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Any
 
 from railbridge import __version__
 from railbridge.errors import InputError
+from railbridge.fingerprint import code_fingerprint
 from railbridge.params import load_scenario, scenario_from_dict, scenario_to_toml
 from railbridge.params.scenario import Scenario
 from railbridge.study.spec import _DAMAGE_CASE_RE, Scalar, StudySpec
@@ -30,19 +29,12 @@ __all__ = [
     "Case",
     "StudyPlan",
     "case_hash",
-    "code_fingerprint",
     "coordinate_name",
     "count_cases",
     "plan_from_base",
     "plan_study",
     "resolve_case",
 ]
-
-#: Parts of the package that cannot change a result: left out of the code fingerprint so
-#: that editing the study layer, the plots, the CLI or the assessment (which no run
-#: imports; its caches add its own files: :func:`railbridge.assess.assessment.
-#: assess_fingerprint`) does not invalidate finished cases.
-_NOT_COMPUTING = ("study", "plot", "cli.py", "assess", "identify")
 
 #: Most cases a study may have. Planning resolves and hashes every case (≈ 1 ms each) and a
 #: coupled run costs ≈ 30 s of a core, so 100,000 cases are ≈ 35 core-days already; a larger
@@ -104,26 +96,6 @@ def coordinate_name(path: str) -> str:
     if m:
         return f"rate_case{m.group(1)}" + (f"_span{m.group(2)}" if m.group(2) else "")
     return path.replace(".", "_")
-
-
-@functools.cache
-def code_fingerprint() -> str:
-    """sha256 (hex) over the package's computing source files (``*.py``, ``*.toml``).
-
-    Computed once per process; everything except :data:`_NOT_COMPUTING` counts.
-    """
-    return tree_fingerprint(Path(__file__).resolve().parents[1])
-
-
-def tree_fingerprint(root: Path) -> str:
-    """sha256 (hex) over the computing files of the package tree at ``root``."""
-    digest = hashlib.sha256()
-    for path in sorted(root.rglob("*")):
-        rel = path.relative_to(root)
-        if path.suffix not in (".py", ".toml") or rel.parts[0] in _NOT_COMPUTING:
-            continue
-        digest.update(rel.as_posix().encode() + b"\0" + path.read_bytes() + b"\0")
-    return digest.hexdigest()
 
 
 def case_hash(scenario_toml: str) -> str:

@@ -22,6 +22,7 @@ from railbridge.study.statistics import (
     CONFIDENCE,
     SEED_COORD,
     cell_keys,
+    cell_statistics,
     has_seeds,
     paired_changes,
     t_interval,
@@ -238,7 +239,6 @@ def statistics_dataset(ds: xr.Dataset, changes: pd.DataFrame | None) -> xr.Datas
     half-widths (:func:`railbridge.study.statistics.cell_statistics`), and the paired
     relative changes ``change_<indicator>`` over (cell, seed) with ``_mean``, ``_low``,
     ``_high`` and ``_significant`` per cell."""
-    from railbridge.study.statistics import cell_statistics
 
     params = _parameter_coords(ds)
     scalars = [

@@ -42,7 +42,7 @@ from typing import Annotated, Any, Literal
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 from railbridge.errors import InputError
-from railbridge.params.loading import read_toml
+from railbridge.params.reading import read_toml
 from railbridge.params.scenario import Scenario
 from railbridge.results import REQUIRED_VARIABLES
 

@@ -28,6 +28,7 @@ from railbridge.track.builder import (
     RAIL_HALF_GAUGE_M,
     DeckLine,
     Girders,
+    RailedTrack,
     RailSupportSpec,
     add_rail_elements,
     add_rail_nodes,
@@ -50,8 +51,26 @@ class BallastedNodes:
     base: NDArray  # (2n,) foundation points: fixed ground, or deck points on a girder
 
 
-class BallastedTrack:
+class BallastedTrack(RailedTrack):
     """Builder of ``track.model = "ballasted"`` (module docstring; interface ``TrackBuilder``)."""
+
+    #: EN 1990 A2.4.4.2.1(4): the deck-acceleration limit of ballasted track
+    BALLASTED = True
+
+    #: Fitted to the counted DOFs of 1- and 3-span ballasted bridges (8,598 and 17,922).
+    DOFS_PER_BAY = (11.25, 9.5)
+
+    @staticmethod
+    def support_spec(track: TrackConfig) -> RailSupportSpec:
+        """The pads, per rail seat (half a sleeper)."""
+        b = track.ballast
+        return RailSupportSpec(
+            spacing_m=b.sleeper_spacing_m,
+            vertical_stiffness_N_per_m=b.pad_vertical_stiffness_N_per_m,
+            vertical_damping_N_s_per_m=b.pad_vertical_damping_N_s_per_m,
+            lateral_stiffness_N_per_m=b.pad_lateral_stiffness_N_per_m,
+            lateral_damping_N_s_per_m=b.pad_lateral_damping_N_s_per_m,
+        )
 
     def __init__(self, track: TrackConfig, deck: DeckLine) -> None:
         self.track = track
@@ -87,13 +106,7 @@ class BallastedTrack:
         )
         self.rail_nodes: tuple[NDArray, NDArray] | None = None
         self.nodes: BallastedNodes | None = None
-        self.rail_support = RailSupportSpec(
-            spacing_m=b.sleeper_spacing_m,
-            vertical_stiffness_N_per_m=b.pad_vertical_stiffness_N_per_m,
-            vertical_damping_N_s_per_m=b.pad_vertical_damping_N_s_per_m,
-            lateral_stiffness_N_per_m=b.pad_lateral_stiffness_N_per_m,
-            lateral_damping_N_s_per_m=b.pad_lateral_damping_N_s_per_m,
-        )
+        self.rail_support = self.support_spec(track)
 
     def girder_stations(self, span: int) -> NDArray:
         """The sleepers on span ``span`` (each deck point of the bed ties to a station)."""

@@ -8,6 +8,13 @@ The builder is made from the track record and the :class:`DeckLine`, tells the b
 where the girder needs stations, adds its nodes, then its elements, and reports the rails
 the wheels run on and the rail-support values the solver's reduced track needs.
 
+Before anything is built, the builder *class* answers what a run's checks ask of its track
+type (``railbridge scenario check``, :mod:`railbridge.solver.preflight`): :meth:`check`
+refuses a layout it cannot build, :meth:`estimate_dofs` its share of the structure's
+size, :meth:`closed_form_support` the rail support the time-step limit needs,
+:meth:`load_line` the element the wheels' loads run along, :meth:`wheel_start_m` where a
+wheel may start. :class:`RailedTrack` holds these for the track types with FE rails.
+
 FE rails (both track types with rails): two 3D beams at y = track ± :data:`RAIL_HALF_GAUGE_M`
 over the bridge and an FE approach of ``fe_approach_length_m`` + ``fe_buffer_length_m``
 beyond each end, clamped at their far ends; wheels use them only inside the approach
@@ -22,9 +29,11 @@ from typing import Protocol
 import numpy as np
 from numpy.typing import NDArray
 
+from railbridge.errors import InputError
 from railbridge.fem.parts import ModelParts, NodeKind
-from railbridge.params.scenario import TrackConfig
+from railbridge.params.scenario import BridgeConfig, TrackConfig
 from railbridge.track.rail import rail_beam_section, rail_by_name
+from railbridge.track.reduced import RailSupport, boef_support
 
 __all__ = [
     "RAIL_HALF_GAUGE_M",
@@ -32,6 +41,7 @@ __all__ = [
     "FeExtent",
     "Girders",
     "RailSupportSpec",
+    "RailedTrack",
     "TrackBuilder",
     "add_rail_elements",
     "add_rail_nodes",
@@ -78,7 +88,7 @@ class RailSupportSpec:
     """Discrete rail supports of a track, per rail: spacing and stiffness/damping per support.
 
     The solver smears them into a beam on an elastic foundation for the reduced track off
-    the FE window (:mod:`railbridge.solver.reduced_track`).
+    the FE window (:mod:`railbridge.track.reduced`).
     """
 
     spacing_m: float
@@ -123,6 +133,42 @@ class TrackBuilder(Protocol):
     rail_axis_z_m: float
     wheel_range_m: tuple[float, float]
     rail_support: RailSupportSpec | None
+    #: the track carries ballast (EN 1990 A2.4.4.2.1(4): deck acceleration ≤ 3.5 m/s², else 5)
+    BALLASTED: bool
+
+    def __init__(self, track: TrackConfig, deck: DeckLine) -> None: ...
+
+    # ---- before the build (class level): what a run's checks need of the track type
+
+    @staticmethod
+    def check(track: TrackConfig) -> None:
+        """Refuse a layout this track type cannot build (``InputError``, one line)."""
+        ...
+
+    @staticmethod
+    def estimate_dofs(
+        track: TrackConfig, bridge: BridgeConfig, deck: DeckLine, pier_nodes: int
+    ) -> int:
+        """Structural DOFs of the whole model with this track (``pier_nodes``: the piers'
+        node count, for a formula that does not already hold it)."""
+        ...
+
+    @staticmethod
+    def closed_form_support(track: TrackConfig) -> RailSupport | None:
+        """A stiff bound of the rail's vertical point support (None: no rails)."""
+        ...
+
+    @staticmethod
+    def load_line(track: TrackConfig) -> tuple[float, str]:
+        """The longest element of the line the loads run along, and its name in messages."""
+        ...
+
+    @staticmethod
+    def wheel_start_m(track: TrackConfig, deck: DeckLine) -> float | None:
+        """The first x where a wheel may stand on the FE model (None: anywhere)."""
+        ...
+
+    # ---- the build
 
     def girder_stations(self, span: int) -> NDArray:
         """x positions where span ``span`` needs a girder node (the track ties there)."""
@@ -135,6 +181,79 @@ class TrackBuilder(Protocol):
     def add_elements(self, parts: ModelParts, girders: Girders) -> None:
         """Phase 2: add the track's elements, supports and ties to the girders."""
         ...
+
+
+class RailedTrack:
+    """What the track types with FE rails share before the build (module docstring).
+
+    A subclass gives :meth:`support_spec` (its discrete rail supports) and
+    :attr:`DOFS_PER_BAY`: the structural DOFs besides the two rails' 12 per rail node, per
+    support bay on the bridge and off it, fitted to counted models.
+    """
+
+    DOFS_PER_BAY: tuple[float, float]
+
+    @staticmethod
+    def support_spec(track: TrackConfig) -> RailSupportSpec:
+        """The rail supports of this track type, per rail."""
+        raise NotImplementedError
+
+    @staticmethod
+    def check(track: TrackConfig) -> None:
+        """The FE blend must fit in the FE approach."""
+        if track.fe_blend_length_m > track.fe_approach_length_m:
+            raise InputError(
+                f"[track] fe_blend_length_m = {track.fe_blend_length_m} exceeds "
+                f"fe_approach_length_m = {track.fe_approach_length_m}; allowed: "
+                "fe_blend_length_m <= fe_approach_length_m"
+            )
+
+    @classmethod
+    def estimate_dofs(
+        cls, track: TrackConfig, bridge: BridgeConfig, deck: DeckLine, pier_nodes: int
+    ) -> int:
+        """Rails at 12 DOFs per rail node, the rest by :attr:`DOFS_PER_BAY` (piers inside)."""
+        extent = fe_extent(track, deck)
+        length = extent.hi_m - extent.lo_m
+        on_bridge = bridge.n_spans * bridge.girder_length_m + (bridge.n_spans - 1) * (
+            bridge.girder_gap_m
+        )
+        spacing = cls.support_spec(track).spacing_m
+        per_bay_on, per_bay_off = cls.DOFS_PER_BAY
+        rails = 12.0 * length / track.rail_element_length_m
+        return int(rails + (per_bay_on * on_bridge + per_bay_off * (length - on_bridge)) / spacing)
+
+    @classmethod
+    def closed_form_support(cls, track: TrackConfig) -> RailSupport:
+        """Vertical rail support from the closed form, before any build.
+
+        The static point stiffness of a rail on its discrete supports alone, k = 2 k_f / β
+        with the foundation modulus k_f = k_support / s and β = (k_f / 4EI)^{1/4} (Hetényi
+        1946), bounds the FE rail's from above (the slab, the mortar or the ballast are in
+        series with the supports), so the time-step limit it gives is on the safe side.
+        """
+        spec = cls.support_spec(track)
+        rail = rail_by_name(track.rail)
+        ei = rail.youngs_modulus_Pa * rail.vertical_second_moment_m4
+        k_f = spec.vertical_stiffness_N_per_m / spec.spacing_m
+        beta = (k_f / (4.0 * ei)) ** 0.25
+        return boef_support(
+            2.0 * k_f / beta,
+            ei,
+            rail.mass_per_length_kg_per_m,
+            k_f,
+            spec.vertical_damping_N_s_per_m / spec.spacing_m,
+        )
+
+    @staticmethod
+    def load_line(track: TrackConfig) -> tuple[float, str]:
+        """The rail's elements."""
+        return track.rail_element_length_m, "track.rail_element_length_m"
+
+    @staticmethod
+    def wheel_start_m(track: TrackConfig, deck: DeckLine) -> float:
+        """The start of the FE approach: wheels enter the FE rails from the reduced track."""
+        return fe_extent(track, deck).wheel_range_m[0]
 
 
 def index_at(x_m: NDArray, positions_m: NDArray) -> NDArray:

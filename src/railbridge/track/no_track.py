@@ -1,17 +1,19 @@
 """The builder of ``track.model = "none"``: no rails, fasteners or slab.
 
 Wheels act on the girders' track line (girder axis plus a rigid offset to the deck at the
-track position, :mod:`railbridge.solver.track_lines`); with no discrete rail supports the
+track position, :mod:`railbridge.structure.track_lines`); with no discrete rail supports the
 solver needs no reduced track off the bridge.
 """
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numpy.typing import NDArray
 
 from railbridge.fem.parts import ModelParts
-from railbridge.params.scenario import TrackConfig
+from railbridge.params.scenario import BridgeConfig, TrackConfig
 from railbridge.track.builder import DeckLine, Girders, fe_extent
 
 __all__ = ["TRACKLESS_GIRDER_ELEMENT_M", "NoTrack"]
@@ -28,9 +30,41 @@ TRACKLESS_GIRDER_ELEMENT_M = 0.25
 class NoTrack:
     """Builder of ``track.model = "none"`` (interface ``TrackBuilder``)."""
 
+    #: EN 1990 A2.4.4.2.1(4): not the ballasted deck-acceleration limit (a bare girder is
+    #: taken as direct fastening)
+    BALLASTED = False
+
     rail_nodes = None
     rail_x_m = None
     rail_support = None
+
+    @staticmethod
+    def check(track: TrackConfig) -> None:
+        """Any layout: the wheels act on the girders, no FE approach is built."""
+
+    @staticmethod
+    def estimate_dofs(
+        track: TrackConfig, bridge: BridgeConfig, deck: DeckLine, pier_nodes: int
+    ) -> int:
+        """Girder nodes every :data:`TRACKLESS_GIRDER_ELEMENT_M` (and 6 more a span), the
+        piers' and two nodes for each of the four bearings of a span, 6 DOFs each."""
+        per_span = math.ceil(bridge.girder_length_m / TRACKLESS_GIRDER_ELEMENT_M) + 6
+        return 6 * (bridge.n_spans * per_span + pier_nodes + 4 * bridge.n_spans)
+
+    @staticmethod
+    def closed_form_support(track: TrackConfig) -> None:
+        """No rails."""
+        return None
+
+    @staticmethod
+    def load_line(track: TrackConfig) -> tuple[float, str]:
+        """The girder's elements."""
+        return TRACKLESS_GIRDER_ELEMENT_M, "girder element (at most)"
+
+    @staticmethod
+    def wheel_start_m(track: TrackConfig, deck: DeckLine) -> None:
+        """Anywhere: no FE approach."""
+        return None
 
     def __init__(self, track: TrackConfig, deck: DeckLine) -> None:
         self.rail_axis_z_m = deck.deck_z_m

@@ -22,6 +22,7 @@ from railbridge.track.builder import (
     RAIL_HALF_GAUGE_M,
     DeckLine,
     Girders,
+    RailedTrack,
     RailSupportSpec,
     add_rail_elements,
     add_rail_nodes,
@@ -36,8 +37,26 @@ __all__ = ["MORTAR_REFERENCE_FREQUENCY_HZ", "SlabTrack"]
 MORTAR_REFERENCE_FREQUENCY_HZ = 50.0
 
 
-class SlabTrack:
+class SlabTrack(RailedTrack):
     """Builder of ``track.model = "slab"`` (module docstring; interface: ``TrackBuilder``)."""
+
+    #: EN 1990 A2.4.4.2.1(4): not the ballasted deck-acceleration limit (direct fastening)
+    BALLASTED = False
+
+    #: Fitted to the counted DOFs of 1- and 3-span slab bridges (12,012 and 28,188); they
+    #: predict the 50-span slab bridge's 408,324 to 0.01 %.
+    DOFS_PER_BAY = (78.5, 12.2)
+
+    @staticmethod
+    def support_spec(track: TrackConfig) -> RailSupportSpec:
+        """The fasteners, per rail seat."""
+        return RailSupportSpec(
+            spacing_m=track.fastener_spacing_m,
+            vertical_stiffness_N_per_m=track.fastener_vertical_stiffness_N_per_m,
+            vertical_damping_N_s_per_m=track.fastener_vertical_damping_N_s_per_m,
+            lateral_stiffness_N_per_m=track.fastener_lateral_stiffness_N_per_m,
+            lateral_damping_N_s_per_m=track.fastener_lateral_damping_N_s_per_m,
+        )
 
     def __init__(self, track: TrackConfig, deck: DeckLine) -> None:
         self.track = track
@@ -74,13 +93,7 @@ class SlabTrack:
         )
         self.rail_nodes: tuple[NDArray, NDArray] | None = None
         self.slab_ids: list[NDArray] = []
-        self.rail_support = RailSupportSpec(
-            spacing_m=track.fastener_spacing_m,
-            vertical_stiffness_N_per_m=track.fastener_vertical_stiffness_N_per_m,
-            vertical_damping_N_s_per_m=track.fastener_vertical_damping_N_s_per_m,
-            lateral_stiffness_N_per_m=track.fastener_lateral_stiffness_N_per_m,
-            lateral_damping_N_s_per_m=track.fastener_lateral_damping_N_s_per_m,
-        )
+        self.rail_support = self.support_spec(track)
 
     def girder_stations(self, span: int) -> NDArray:
         """The mortar's bottom mesh lines on span ``span`` (each ties to a girder node)."""

@@ -11,13 +11,16 @@ A point at r from a body's CoG moves by u = (0, y, z) + (φ, β, ψ) × r (small
 DOF order per body: (y, z, roll, pitch, yaw); state layout in :mod:`.dofs`; q is measured
 from static equilibrium on rigid level track (:mod:`.static`). Units are SI throughout.
 
-Modules: ``params`` (frozen records), ``library`` (named vehicles), ``dofs`` (index maps),
+Modules: ``records`` (frozen records), ``definitions`` (vehicle-file definitions to objects
+and back), ``library`` (named vehicles), ``catalog`` (the vehicle kinds and every name a
+scenario may give; the train of a scenario), ``dofs`` (index maps),
 ``suspension`` (element kinematics and nonlinear laws), ``static`` (equilibrium and wheel
 loads), ``train`` (formation, wheel positions and labels), ``equations`` (vectorised
 right-hand side), ``modes`` (natural frequencies), ``simple`` (moving forces, sprung mass,
 quarter car).
 """
 
+from railbridge.vehicle.catalog import make_train, train_from_config
 from railbridge.vehicle.dofs import DOF_NAMES, TrainDofs, car_dof_labels, train_dofs
 from railbridge.vehicle.equations import (
     VehicleSystem,
@@ -28,13 +31,15 @@ from railbridge.vehicle.equations import (
     vehicle_rates,
 )
 from railbridge.vehicle.library import (
+    QUARTER_CAR_NAMES,
     VEHICLE_NAMES,
     manchester_benchmark_1,
+    quarter_car_by_name,
     seed_crh380b,
     vehicle_by_name,
 )
 from railbridge.vehicle.modes import Clamp, vehicle_modes
-from railbridge.vehicle.params import (
+from railbridge.vehicle.records import (
     BumpStop,
     LinearDamper,
     MaxwellDamper,
@@ -47,7 +52,6 @@ from railbridge.vehicle.params import (
 )
 from railbridge.vehicle.simple import (
     MOVING_FORCE_NAMES,
-    QUARTER_CAR_NAMES,
     SPRUNG_MASS_NAMES,
     HslmEndCoach,
     MovingForceTrain,
@@ -55,8 +59,6 @@ from railbridge.vehicle.simple import (
     SprungMass,
     hslm_a,
     moving_force_train_by_name,
-    moving_forces_from_train,
-    quarter_car_by_name,
     quarter_car_from_vehicle,
     quarter_car_rates,
     quarter_car_transfer,
@@ -71,7 +73,7 @@ from railbridge.vehicle.suspension import (
     damper_velocity,
     point_transfer,
 )
-from railbridge.vehicle.train import SIDE_NAMES, Train, make_train, train_from_config
+from railbridge.vehicle.train import SIDE_NAMES, Train, moving_forces_from_train
 
 __all__ = [
     "DOF_NAMES",

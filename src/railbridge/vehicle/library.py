@@ -1,7 +1,7 @@
 """Named library of full (35-DOF) vehicles: vehicle files shipped with the package.
 
 Each library vehicle is a vehicle file in ``railbridge/vehicle/data/`` (the format of
-:mod:`railbridge.params.vehicle_file`), commented with the source of every value, so that
+:mod:`railbridge.params.vehicle_schema`), commented with the source of every value, so that
 ``railbridge vehicle show NAME`` prints exactly what runs and a user's edited copy of it is
 read by the same code. Source keys in the files: S = the seed paper's Table 2, P = published
 parameter sets (shared ``reference/parameters.md`` §1), A = an assumption kept a parameter.
@@ -15,15 +15,19 @@ from __future__ import annotations
 
 import functools
 import tomllib
+from collections.abc import Callable
 from importlib import resources
 
-from railbridge.params.vehicle_file import vehicle_spec_from_dict
-from railbridge.vehicle.files import vehicle_from_spec
-from railbridge.vehicle.params import Vehicle
+from railbridge.params.vehicle_schema import vehicle_spec_from_dict
+from railbridge.vehicle.definitions import vehicle_from_spec
+from railbridge.vehicle.records import Vehicle
+from railbridge.vehicle.simple import QuarterCar, quarter_car_from_vehicle
 
 __all__ = [
+    "QUARTER_CAR_NAMES",
     "VEHICLE_NAMES",
     "manchester_benchmark_1",
+    "quarter_car_by_name",
     "seed_crh380b",
     "vehicle_by_name",
     "vehicle_file_text",
@@ -90,3 +94,21 @@ def seed_crh380b(*, bilinear_lateral_damper: bool = False) -> Vehicle:
 def manchester_benchmark_1() -> Vehicle:
     """Manchester benchmark passenger vehicle 1 (``data/manchester_benchmark_1.toml``)."""
     return _load("manchester_benchmark_1")
+
+
+#: The quarter cars of the library's full vehicles (the body over one bogie).
+_QUARTER_CARS: dict[str, Callable[[], QuarterCar]] = {
+    "seed_crh380b": lambda: quarter_car_from_vehicle(vehicle_by_name("seed_crh380b")),
+    "manchester_benchmark_1": lambda: quarter_car_from_vehicle(
+        vehicle_by_name("manchester_benchmark_1")
+    ),
+}
+QUARTER_CAR_NAMES: tuple[str, ...] = tuple(_QUARTER_CARS)
+
+
+def quarter_car_by_name(name: str) -> QuarterCar:
+    """The quarter car of a named full vehicle; ValueError listing the allowed names."""
+    if name not in _QUARTER_CARS:
+        allowed = ", ".join(repr(n) for n in _QUARTER_CARS)
+        raise ValueError(f"unknown quarter car {name!r}; allowed: {allowed}")
+    return _QUARTER_CARS[name]()

@@ -37,7 +37,7 @@ from railbridge.vehicle.dofs import (
     Z,
     car_dof_labels,
 )
-from railbridge.vehicle.params import Vehicle
+from railbridge.vehicle.records import Vehicle
 
 if TYPE_CHECKING:  # xarray is imported where the table is made: importing vehicle stays light
     import xarray as xr

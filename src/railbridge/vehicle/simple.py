@@ -22,15 +22,12 @@ from itertools import pairwise
 
 import numpy as np
 
-from railbridge.vehicle.library import vehicle_by_name
-from railbridge.vehicle.params import Vehicle
+from railbridge.vehicle.records import Vehicle
 from railbridge.vehicle.static import GRAVITY_M_PER_S2
-from railbridge.vehicle.train import Train
 
 __all__ = [
     "HSLM_A",
     "MOVING_FORCE_NAMES",
-    "QUARTER_CAR_NAMES",
     "SPRUNG_MASS_NAMES",
     "HslmEndCoach",
     "MovingForceTrain",
@@ -38,8 +35,6 @@ __all__ = [
     "SprungMass",
     "hslm_a",
     "moving_force_train_by_name",
-    "moving_forces_from_train",
-    "quarter_car_by_name",
     "quarter_car_from_vehicle",
     "quarter_car_rates",
     "quarter_car_transfer",
@@ -166,15 +161,6 @@ def hslm_a(
         name=f"hslm_a{number}",
         axle_offsets_m=tuple(-positions),
         axle_loads_N=(load,) * len(positions),
-    )
-
-
-def moving_forces_from_train(train: Train) -> MovingForceTrain:
-    """The static axle loads of a full train as moving forces (same axle positions)."""
-    return MovingForceTrain(
-        name=f"{train.vehicle.name}_moving_force",
-        axle_offsets_m=tuple(train.axle_offsets_m.ravel()),
-        axle_loads_N=tuple(np.asarray(train.static_wheel_loads_N).sum(axis=2).ravel()),
     )
 
 
@@ -340,20 +326,6 @@ def quarter_car_rates(
         v2 - rail_zdot
     )
     return np.array([v1, v2, -f2 / model.body_mass_kg, (f2 - f1) / model.bogie_mass_kg])
-
-
-_QUARTER_CARS: dict[str, Callable[[], QuarterCar]] = {
-    "seed_crh380b": lambda: quarter_car_from_vehicle(vehicle_by_name("seed_crh380b")),
-    "manchester_benchmark_1": lambda: quarter_car_from_vehicle(
-        vehicle_by_name("manchester_benchmark_1")
-    ),
-}
-QUARTER_CAR_NAMES: tuple[str, ...] = tuple(_QUARTER_CARS)
-
-
-def quarter_car_by_name(name: str) -> QuarterCar:
-    """The quarter car of a named full vehicle; ValueError listing the allowed names."""
-    return _lookup(_QUARTER_CARS, name, "quarter car")()
 
 
 MOVING_FORCE_NAMES: tuple[str, ...] = tuple(f"hslm_a{k}" for k in HSLM_A)

@@ -26,7 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from railbridge.vehicle.dofs import N_DOF_PER_BODY, N_DOF_PER_CAR, ROLL, WHEELSETS, Y, Z
-from railbridge.vehicle.params import Vehicle
+from railbridge.vehicle.records import Vehicle
 from railbridge.vehicle.suspension import (
     bump_stop_force,
     bump_stop_stiffness,

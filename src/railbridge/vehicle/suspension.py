@@ -46,7 +46,7 @@ from railbridge.vehicle.dofs import (
     ROLL,
     WHEELSETS,
 )
-from railbridge.vehicle.params import (
+from railbridge.vehicle.records import (
     BumpStop,
     LinearDamper,
     MaxwellDamper,

@@ -17,23 +17,20 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cached_property
-from typing import Any, Protocol
 
 import numpy as np
 
 from railbridge.vehicle.dofs import TrainDofs, train_dofs
-from railbridge.vehicle.library import vehicle_by_name
-from railbridge.vehicle.params import Vehicle
+from railbridge.vehicle.records import Vehicle
+from railbridge.vehicle.simple import MovingForceTrain
 from railbridge.vehicle.static import GRAVITY_M_PER_S2, StaticEquilibrium, static_equilibrium
 from railbridge.vehicle.suspension import body_positions
 
 __all__ = [
     "SIDE_NAMES",
     "Train",
-    "TrainLike",
     "make_formation",
-    "make_train",
-    "train_from_config",
+    "moving_forces_from_train",
 ]
 
 SIDE_NAMES: tuple[str, ...] = ("left", "right")
@@ -201,44 +198,10 @@ def make_formation(cars, speed_m_per_s: float) -> Train:
     return Train(first, len(formation), speed_m_per_s, length, formation)
 
 
-def make_train(
-    vehicle: Vehicle | str, n_cars: int, speed_m_per_s: float, car_length_m: float
-) -> Train:
-    """Build a :class:`Train` from a vehicle (or its library name)."""
-    if isinstance(vehicle, str):
-        vehicle = vehicle_by_name(vehicle)
-    return Train(vehicle, n_cars, speed_m_per_s, car_length_m)
-
-
-class TrainLike(Protocol):
-    """What :func:`train_from_config` reads: the scenario's ``[train]`` table."""
-
-    vehicle: Any  # a library name or a vehicle definition
-    n_cars: int
-    car_length_m: float
-
-    @property
-    def speed_m_per_s(self) -> float: ...
-
-
-def train_from_config(config: TrainLike) -> Train:
-    """Build the full-model train of a scenario ``[train]`` record (duck-typed, so that this
-    subsystem need not import :mod:`railbridge.params`)."""
-    from railbridge.vehicle.catalog import resolve_vehicle  # catalog imports this module
-
-    cars = getattr(config, "cars", ())
-    if cars:
-        groups = []
-        for car in cars:
-            vehicle = resolve_vehicle(car.vehicle)
-            if not isinstance(vehicle, Vehicle):
-                raise ValueError(f"vehicle {vehicle.name!r} of a formation is not a full vehicle")
-            length = car.car_length_m if car.car_length_m is not None else config.car_length_m
-            groups.append((vehicle, car.count, length))
-        return make_formation(groups, config.speed_m_per_s)
-    vehicle = resolve_vehicle(config.vehicle)
-    if not isinstance(vehicle, Vehicle):
-        raise ValueError(
-            f"vehicle {vehicle.name!r} is not a full vehicle; allowed: a kind = 'full' vehicle"
-        )
-    return make_train(vehicle, config.n_cars, config.speed_m_per_s, config.car_length_m)
+def moving_forces_from_train(train: Train) -> MovingForceTrain:
+    """The static axle loads of a full train as moving forces (same axle positions)."""
+    return MovingForceTrain(
+        name=f"{train.vehicle.name}_moving_force",
+        axle_offsets_m=tuple(train.axle_offsets_m.ravel()),
+        axle_loads_N=tuple(np.asarray(train.static_wheel_loads_N).sum(axis=2).ravel()),
+    )

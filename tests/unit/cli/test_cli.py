@@ -173,29 +173,54 @@ def test_modes_command_lists_and_writes(tmp_path):
 
 
 def test_the_lazy_commands_help_is_their_own():
-    """``railbridge --help`` lists study, assess and identify without importing them (issue 25
-    item 13); the one-line help it shows is each command's own."""
+    """``railbridge --help`` lists every command without importing it (issue 25 item 13,
+    issue 26: every command lives in its package's cli.py); the one-line help it shows is
+    each command's own."""
     import click
 
-    from railbridge.cli import _LazyGroup
+    from railbridge.cli import COMMANDS
 
     ctx = click.Context(main)
-    for name, (_, _, shown) in _LazyGroup.lazy.items():
+    assert set(main.list_commands(ctx)) == set(COMMANDS)
+    for name, (module, _, shown) in COMMANDS.items():
+        assert module.endswith(".cli") and module != "railbridge.cli", name
         assert main.get_command(ctx, name).get_short_help_str(200) == shown, name
 
 
+def test_the_bearing_options_are_their_setup_fields():
+    """One factory makes the three studies' commands: an option per setup field, then the
+    study's own options, then the output folder."""
+    import dataclasses
+
+    import click
+
+    from railbridge.bearing.studies.compare import CompareSetup
+    from railbridge.bearing.studies.impact import ImpactSetup
+    from railbridge.bearing.studies.loop import LoopSetup
+
+    group = main.get_command(click.Context(main), "bearing")
+    for name, setup, extra in (
+        ("loop", LoopSetup, []),
+        ("impact", ImpactSetup, []),
+        ("compare", CompareSetup, ["plot_damage_rate"]),
+    ):
+        cmd = group.get_command(click.Context(group), name)
+        fields = [f.name for f in dataclasses.fields(setup)]
+        assert [p.name for p in cmd.params] == [*fields, *extra, "out_dir"], name
+
+
 def test_help_starts_without_the_heavy_libraries():
-    """The top-level help and ``vehicle list`` import neither SciPy's signal module, xarray,
-    numba nor the feature packages."""
+    """The top-level help imports no package of railbridge (every command is imported when
+    it runs) and neither SciPy's signal module, xarray nor numba."""
     import subprocess
     import sys
 
     code = (
         "import sys; from railbridge.cli import main\n"
         "try:\n    main(['--help'])\nexcept SystemExit:\n    pass\n"
-        "heavy = [m for m in ('scipy.signal', 'xarray', 'numba', 'railbridge.assess',"
-        " 'railbridge.identify', 'railbridge.study', 'railbridge.bearing.studies')"
-        " if m in sys.modules]\n"
+        "heavy = [m for m in ('scipy.signal', 'xarray', 'numba') if m in sys.modules]\n"
+        "heavy += [m for m, mod in list(sys.modules.items())"
+        " if m.startswith('railbridge.') and hasattr(mod, '__path__')]\n"
         "print('HEAVY', heavy)"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import scipy.sparse as sp
 
-from railbridge.solver.factor import METHODS, factor_spd
+from railbridge.fem.factor import METHODS, factor_spd
 
 
 def _banded_spd(n=300, half_band=9):

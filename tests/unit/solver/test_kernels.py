@@ -6,13 +6,13 @@ import numpy as np
 import scipy.sparse as sp
 
 from railbridge.solver.kernels import (
-    accumulate_columns,
     flushed_copy,
     hertz_newton,
     newmark_finish,
     newmark_history,
 )
 from railbridge.solver.structural import StructuralNewmark
+from railbridge.structure.line_kernels import accumulate_columns
 
 RNG = np.random.default_rng(11)
 

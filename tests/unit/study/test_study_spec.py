@@ -189,7 +189,7 @@ def test_hash_depends_on_package_version_and_code(monkeypatch):
 
 
 def test_code_fingerprint_ignores_the_study_layer():
-    from railbridge.study.plan import _NOT_COMPUTING, code_fingerprint
+    from railbridge.fingerprint import _NOT_COMPUTING, code_fingerprint
 
     assert "study" in _NOT_COMPUTING and len(code_fingerprint()) == 64
 
@@ -200,8 +200,12 @@ def test_code_fingerprint_ignores_the_study_layer():
         ("study/report.py", False),
         ("plot/results.py", False),
         ("cli.py", False),
+        ("cli_options.py", False),
+        ("solver/cli.py", False),  # a command module, wherever it is
+        ("bearing/cli.py", False),
         ("assess/checks.py", False),  # no run imports the assessment
-        ("assess/modal.py", False),
+        ("assess/engine.py", False),
+        ("modal/response.py", True),  # the modal layer is below the solver
         ("solver/run.py", True),
         ("params/default_scenario.toml", True),
     ],
@@ -211,7 +215,7 @@ def test_only_computing_files_change_the_fingerprint(tmp_path, edited, changes):
     from pathlib import Path
 
     import railbridge
-    from railbridge.study.plan import tree_fingerprint
+    from railbridge.fingerprint import tree_fingerprint
 
     root = tmp_path / "railbridge"
     shutil.copytree(

@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 from scipy.signal import lsim
 
-from railbridge.assess.engine import moving_force_history, prepare, train_case
+from railbridge.assess.engine import case_for, moving_force_history, prepare
 from railbridge.indices.filters import lowpass
 from railbridge.params import scenario_from_dict
 from railbridge.results import DECK_FILTER_ORDER
@@ -74,7 +74,7 @@ def test_equal_forces_on_a_simply_supported_beam(speed_km_per_h):
     sc = _beam_scenario(speed_km_per_h)
     engine = prepare(sc)
     train = hslm_a(1)
-    case = train_case(engine, train, 18.0)
+    case = case_for(engine, sc, 18.0)
     v = speed_km_per_h / 3.6
     fast = moving_force_history(engine, case, v)
     t, w, a = _series_midspan(sc, train, v)
@@ -103,7 +103,7 @@ def default_bridge_runs():
     full = run_scenario(sc)
     engine = prepare(sc, damping="rayleigh")  # the run's own damping
     # the full run's loop-law bearing damping is the scenario's: ω = 2π v / car_length_m
-    case = train_case(engine, hslm_a(1), sc.train.car_length_m)
+    case = case_for(engine, sc)
     return full, moving_force_history(engine, case, sc.train.speed_m_per_s)
 
 

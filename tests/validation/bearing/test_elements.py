@@ -13,7 +13,7 @@ from railbridge.params import scenario_from_dict
 
 def _elements(data):
     sc = scenario_from_dict(data)
-    omega = reference_frequency(sc.bearings, sc.train)
+    omega = reference_frequency(sc.bearings, sc.train.speed_m_per_s, sc.train.car_length_m)
     return (
         sc,
         omega,

@@ -10,11 +10,10 @@ from railbridge.errors import InputError
 from railbridge.fem import Dof
 from railbridge.params import scenario_from_dict
 from railbridge.results import check_schema
-from railbridge.solver.preflight import plan_run
 from railbridge.solver.run import run_scenario
-from railbridge.solver.track_lines import track_geometry
-from railbridge.solver.trains import TRAIN_MODELS
+from railbridge.solver.setup import resolve
 from railbridge.structure.model import build_structure
+from railbridge.structure.track_lines import track_geometry
 
 # One car on the girder's track line; stiff bearings so that the girder ends do not step
 # down under load (with no rail to bridge them, a wheel arriving on a sunken bearing line
@@ -148,9 +147,8 @@ def test_bearing_forces_balance_the_wheel_loads_on_the_girder(tiny):
     sc, ds = tiny
     t = ds.time.values
     structure = build_structure(sc)
-    part = TRAIN_MODELS[sc.train.model].build(sc, structure)
-    offsets, train = part.axle_offsets_m, part.vehicle
-    plan = plan_run(sc, offsets)
+    setup = resolve(sc)
+    offsets, train, plan = setup.passage.axle_offsets_m, setup.passage.vehicle, setup.plan
     geo = structure.full.geometry
     x = plan.leading_axle_start_m + offsets[:, None] + sc.train.speed_m_per_s * t[None, :]
     x = np.repeat(x, 2, axis=0)  # wheels: axle1.left, axle1.right, ...

@@ -16,8 +16,8 @@ import pytest
 from railbridge.params import scenario_from_dict
 from railbridge.solver.simple_run import simulate_simple
 from railbridge.solver.structural import StructuralNewmark
-from railbridge.solver.track_lines import track_geometry
 from railbridge.structure.model import build_structure
+from railbridge.structure.track_lines import track_geometry
 
 L, E, I_M4, M_PER_L = 25.0, 2.943e10, 2.90, 2303.0
 F1 = math.pi / (2 * L**2) * math.sqrt(E * I_M4 / M_PER_L)

@@ -114,11 +114,12 @@ def _with(irregularity: dict) -> dict:
 def test_a_profile_file_of_a_random_sample_runs_as_the_sample(tmp_path):
     """Model hierarchy: the random sample written to CSV at 5 cm and read back gives the
     same run as the sample itself, to the resampling error."""
-    from railbridge.solver.preflight import axle_offsets, irregularity_path, plan_run
+    from railbridge.solver.preflight import irregularity_path
+    from railbridge.solver.setup import resolve
 
     sc = scenario_from_dict(SHORT)
-    offsets = axle_offsets(sc)
-    plan = plan_run(sc, offsets)
+    setup = resolve(sc)
+    offsets, plan = setup.passage.axle_offsets_m, setup.plan
     x0, length = irregularity_path(plan, offsets, sc.train.speed_m_per_s)
     sample = track_irregularity(sc.irregularity, seed=sc.run.seed, x0_m=x0, length_m=length)
     x = np.arange(x0, x0 + length, 0.05)
@@ -145,7 +146,7 @@ def test_a_profile_file_of_a_random_sample_runs_as_the_sample(tmp_path):
 
 @pytest.mark.slow
 def test_a_cosine_dip_on_smooth_track_loads_the_wheels_where_it_is(tmp_path):
-    from railbridge.solver.preflight import axle_offsets, plan_run
+    from railbridge.solver.setup import resolve
 
     smooth = run_scenario(scenario_from_dict(_with({"spectrum": "none"})))
     dip = {"kind": "dip", "wavelength_m": 1.0, "depth_m": 1e-3, "position_m": 6.0}
@@ -155,7 +156,7 @@ def test_a_cosine_dip_on_smooth_track_loads_the_wheels_where_it_is(tmp_path):
     p_smooth = smooth.wheel_rail_vertical_force.sel(wheel="car1.axle1.left").values
     p0 = float(dipped.static_wheel_load.sel(wheel="car1.axle1.left"))
     # where the leading axle is at each output time
-    start = plan_run(sc, axle_offsets(sc)).leading_axle_start_m
+    start = resolve(sc).passage.start_m
     x_lead = start + sc.train.speed_m_per_s * dipped.time.values
     before = x_lead < 6.0 - 0.1  # an output interval (8 cm) before the dip
     # until the leading wheel reaches the dip every wheel runs on the same smooth track

@@ -9,9 +9,9 @@ import pytest
 import scipy.sparse.linalg as spla
 
 from railbridge.fem import Dof, energy_fractions, lowest_modes
+from railbridge.fem.factor import factor_spd
 from railbridge.fem.parts import NodeKind
 from railbridge.params import default_scenario, scenario_from_dict
-from railbridge.solver.factor import factor_spd
 from railbridge.structure.model import build_structure, structure_modes
 
 

@@ -21,9 +21,10 @@ from click.testing import CliRunner
 from distributed import LocalCluster
 
 from railbridge.cli import main
+from railbridge.cluster import WORKER_ENV
 from railbridge.results import read_result
 from railbridge.study import plan_study, read_log, run_study, spec_from_dict
-from railbridge.study.execute import WORKER_ENV, case_path, failed_path
+from railbridge.study.execute import case_path, failed_path
 
 # A full 35-DOF car on the bare girder: ~6-9 s a run here.
 FULL_CHEAP = {

@@ -11,10 +11,10 @@ from click.testing import CliRunner
 
 from railbridge.cli import main
 from railbridge.params import load_scenario, scenario_from_dict
-from railbridge.params.vehicle_file import load_vehicle_file
+from railbridge.params.vehicle_schema import load_vehicle_file
 from railbridge.solver.run import run_scenario
 from railbridge.vehicle import train_from_config, vehicle_by_name
-from railbridge.vehicle.files import vehicle_from_spec
+from railbridge.vehicle.definitions import vehicle_from_spec
 from railbridge.vehicle.static import GRAVITY_M_PER_S2, static_equilibrium
 
 ROOT = Path(__file__).resolve().parents[3]

@@ -23,7 +23,7 @@ from railbridge.cli import main
 from railbridge.params import load_scenario, scenario_from_dict
 from railbridge.solver.run import run_scenario
 from railbridge.vehicle.catalog import LIBRARY_NAMES, resolve_vehicle, vehicle_show_text
-from railbridge.vehicle.files import vehicle_definition, vehicle_from_spec
+from railbridge.vehicle.definitions import vehicle_definition, vehicle_from_spec
 
 ROOT = Path(__file__).resolve().parents[3]
 EXAMPLES = ROOT / "examples"
@@ -139,7 +139,7 @@ def _short(vehicle, model="full"):
 @pytest.mark.parametrize("name", sorted(LIBRARY_NAMES))
 def test_vehicle_show_reads_back_as_the_same_vehicle(name):
     text = vehicle_show_text(name)
-    from railbridge.params.vehicle_file import vehicle_spec_from_dict
+    from railbridge.params.vehicle_schema import vehicle_spec_from_dict
 
     back = vehicle_from_spec(vehicle_spec_from_dict(tomllib.loads(text), source=name))
     assert back == resolve_vehicle(name)
@@ -266,7 +266,7 @@ def _schema_keys(model, prefix=""):
 
 
 def test_docs_vehicle_md_documents_every_key_of_the_vehicle_file_schema():
-    from railbridge.params.vehicle_file import FullVehicleSpec, MovingForceSpec, SprungMassSpec
+    from railbridge.params.vehicle_schema import FullVehicleSpec, MovingForceSpec, SprungMassSpec
 
     doc = (ROOT / "docs" / "vehicle.md").read_text()
     section = doc[doc.index("## Vehicle files") : doc.index("## Library")]
@@ -280,7 +280,7 @@ def test_docs_vehicle_md_documents_every_key_of_the_vehicle_file_schema():
 
 @pytest.mark.parametrize("path", sorted((EXAMPLES / "vehicles").glob("*.toml")), ids=str)
 def test_every_example_vehicle_file_is_valid(path):
-    from railbridge.params.vehicle_file import load_vehicle_file
+    from railbridge.params.vehicle_schema import load_vehicle_file
 
     assert vehicle_from_spec(load_vehicle_file(path)) is not None
 

@@ -21,10 +21,11 @@ from railbridge.bearing.law_objects import LawParameters, bearing_law
 from railbridge.bearing.laws import damaged_stiffness, dissipated_energy, harmonic_loop, loop_area
 from railbridge.cost import check_memory
 from railbridge.params.scenario import BearingLaw
+from railbridge.params.units import m_per_s
 
 __all__ = ["LoopSetup", "estimated_bytes", "run_loops"]
 
-DEFAULT_REFERENCE_FREQUENCY_RAD_PER_S = 2.0 * math.pi * (350.0 / 3.6) / 24.775
+DEFAULT_REFERENCE_FREQUENCY_RAD_PER_S = 2.0 * math.pi * m_per_s(350.0) / 24.775
 _MIN_POINTS = 8  # samples per cycle below which harmonic_loop refuses to draw a loop
 
 

@@ -3,7 +3,7 @@
 A vehicle file has ``schema_version = 1``, a ``kind`` and every parameter with its SI unit
 in the key (docs/vehicle.md lists them all):
 
-* ``kind = "full"``: the 35-DOF vehicle (:class:`railbridge.vehicle.params.Vehicle`): tables
+* ``kind = "full"``: the 35-DOF vehicle (:class:`railbridge.vehicle.records.Vehicle`): tables
   ``[carbody]``, ``[bogie_frame]``, ``[wheelset]`` (mass, inertias, CoG height),
   ``[primary]``, ``[secondary]`` with its lateral damper (``type = "linear"`` or
   ``"maxwell"``), optional yaw damper (Maxwell) and optional bump stop, and ``[geometry]``;
@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import itertools
 import json
+from enum import StrEnum
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
@@ -29,11 +30,13 @@ from pydantic import Field, TypeAdapter, ValidationError, model_validator
 
 from railbridge.errors import InputError
 from railbridge.params.base import NonNegativeFloat, PositiveFloat, _Record
+from railbridge.params.reading import error_line, read_toml
 
 __all__ = [
     "FullVehicleSpec",
     "MovingForceSpec",
     "SprungMassSpec",
+    "VehicleKind",
     "VehicleSpec",
     "load_vehicle_file",
     "vehicle_spec_from_dict",
@@ -217,7 +220,23 @@ VehicleSpec = Annotated[
     FullVehicleSpec | SprungMassSpec | MovingForceSpec, Field(discriminator="kind")
 ]
 _ADAPTER: TypeAdapter[Any] = TypeAdapter(VehicleSpec)
-KINDS = ("full", "sprung_mass", "moving_force")
+
+
+class VehicleKind(StrEnum):
+    """What a vehicle is, as a vehicle file's ``kind`` names it.
+
+    Not a train model: ``train.model`` says how a run treats the train, the kind what the
+    vehicle object holds (a moving-force run also takes a full vehicle's static axle loads).
+    The values are the file format's (a contract); the one table of what each kind means is
+    :data:`railbridge.vehicle.catalog.VEHICLE_KINDS`.
+    """
+
+    FULL = "full"  # the 35-DOF car (carbody, two bogies, four wheelsets)
+    SPRUNG_MASS = "sprung_mass"  # a mass on a spring and damper over a massless wheel
+    AXLE_LOADS = "moving_force"  # constant axle loads at fixed offsets (HSLM-A, a file)
+
+
+KINDS = tuple(k.value for k in VehicleKind)
 
 
 def vehicle_spec_from_dict(data: dict[str, Any], *, source: str) -> Any:
@@ -228,8 +247,6 @@ def vehicle_spec_from_dict(data: dict[str, Any], *, source: str) -> Any:
     InputError
         One line naming ``source``, the key, the value and what is allowed.
     """
-    from railbridge.params.loading import _error_line  # loading imports this module
-
     if not isinstance(data, dict):
         raise InputError(f"{source}: a vehicle definition must be a table, got {data!r}")
     if "schema_version" not in data:
@@ -243,12 +260,10 @@ def vehicle_spec_from_dict(data: dict[str, Any], *, source: str) -> Any:
     except ValidationError as exc:
         # pydantic puts the discriminator tag first in each location: skip it
         tagged = exc.errors(include_url=False)[0]["loc"][:1] == (kind,)
-        line = _error_line(source, exc, data, skip=int(tagged), schema=None, what="vehicle")
+        line = error_line(source, exc, data, skip=int(tagged), schema=None, what="vehicle")
         raise InputError(line) from None
 
 
 def load_vehicle_file(path: str | Path) -> Any:
     """Read and validate a vehicle TOML file into its spec record (one-line errors)."""
-    from railbridge.params.loading import read_toml
-
     return vehicle_spec_from_dict(read_toml(path, "vehicle"), source=str(path))

@@ -1,8 +1,8 @@
 """Vehicle definitions as data: spec records (vehicle files) to vehicle objects and back.
 
 :func:`vehicle_from_spec` turns a validated vehicle definition
-(:mod:`railbridge.params.vehicle_file`) into the object its train model runs: a
-:class:`~railbridge.vehicle.params.Vehicle`, a :class:`~railbridge.vehicle.simple.SprungMass`
+(:mod:`railbridge.params.vehicle_schema`) into the object its train model runs: a
+:class:`~railbridge.vehicle.records.Vehicle`, a :class:`~railbridge.vehicle.simple.SprungMass`
 or a :class:`~railbridge.vehicle.simple.MovingForceTrain`. :func:`vehicle_definition` goes the
 other way; the two are inverse (tested). Names are resolved in
 :mod:`railbridge.vehicle.catalog`.
@@ -10,15 +10,16 @@ other way; the two are inverse (tested). Names are resolved in
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
-from railbridge.params.vehicle_file import (
+from railbridge.errors import InputError
+from railbridge.params.vehicle_schema import (
     FullVehicleSpec,
     MovingForceSpec,
     SprungMassSpec,
     vehicle_spec_from_dict,
 )
-from railbridge.vehicle.params import (
+from railbridge.vehicle.records import (
     BumpStop,
     LinearDamper,
     MaxwellDamper,
@@ -29,9 +30,7 @@ from railbridge.vehicle.params import (
     Vehicle,
     VehicleGeometry,
 )
-
-if TYPE_CHECKING:  # simple imports the library, which imports this module
-    from railbridge.vehicle.simple import MovingForceTrain, SprungMass
+from railbridge.vehicle.simple import MovingForceTrain, SprungMass
 
 __all__ = ["check_definition", "vehicle_definition", "vehicle_from_spec"]
 
@@ -90,8 +89,6 @@ def vehicle_from_spec(spec: Any) -> Vehicle | SprungMass | MovingForceTrain:
         A combination the object refuses (for instance a wheelset CoG height other than the
         wheel radius), naming the field.
     """
-    from railbridge.vehicle.simple import MovingForceTrain, SprungMass
-
     if isinstance(spec, FullVehicleSpec):
         return _full(spec)
     if isinstance(spec, SprungMassSpec):
@@ -120,8 +117,6 @@ def _damper_table(damper: LinearDamper | MaxwellDamper) -> dict[str, Any]:
 
 def vehicle_definition(obj: Vehicle | SprungMass | MovingForceTrain) -> dict[str, Any]:
     """The vehicle-file table of a vehicle object (``vehicle_from_spec`` inverts it)."""
-    from railbridge.vehicle.simple import MovingForceTrain, SprungMass
-
     head: dict[str, Any] = {"schema_version": 1}
     if isinstance(obj, SprungMass):
         return {
@@ -184,8 +179,6 @@ def vehicle_definition(obj: Vehicle | SprungMass | MovingForceTrain) -> dict[str
 
 def check_definition(data: dict[str, Any], *, source: str) -> Any:
     """Validate a definition and build its object once; a refusal is one ``InputError`` line."""
-    from railbridge.errors import InputError
-
     spec = vehicle_spec_from_dict(data, source=source)
     try:
         vehicle_from_spec(spec)

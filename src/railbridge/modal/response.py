@@ -1,4 +1,4 @@
-r"""The fast path of a design assessment: moving forces on the 3D structure by its modes.
+r"""Moving forces on the 3D structure by its modes: influence lines, one train at any speed.
 
 Moving forces on a linear structure need no coupled time loop. With the mass-normalised
 modes Φ (n × m) of the undamped structure below a cut-off frequency, Λ = diag(ω²), the
@@ -12,18 +12,19 @@ the second term being the *static correction*: the modes above the cut-off answe
 quasi-statically (mode-acceleration method; Craig & Kurdila 2006, *Fundamentals of
 Structural Dynamics*, §11.6).
 
-**Damper vectors.** C is far from proportional: the bearing dampers of the loop law
-(≈ 7·10⁷ N s/m across 6·10⁹ N/m bearings on the default bridge) are stiffer than their
-springs above ≈ 14 Hz, so the damped structure moves in shapes the undamped modes below the
-cut-off do not hold, and the bearing forces converged only with ≈ 900 modes (to 1 kHz).
-The basis is therefore widened by the static shapes of the dampers' forces, K⁻¹ Bᵀ (B: the
-bearing relative rows; load-dependent Ritz vectors, Wilson, Yuan & Dickens 1982, Earthq.
-Eng. Struct. Dyn. 10:813), and re-diagonalised (:func:`_with_damper_vectors`); Φ below
-stands for that widened basis. Accelerations are O Φ q̈ (the modes above the cut-off carry
-none in the EN band when the cut-off is twice its upper end).
+**Damper vectors.** C is far from proportional: the bearing dampers of the loop law (≈ 7·10⁷
+N s/m across 6·10⁹ N/m bearings on the default bridge) are stiffer than their springs above
+≈ 14 Hz, so the damped structure moves in shapes the undamped modes below the cut-off do not
+hold, and the bearing forces converged only with ≈ 900 modes (to 1 kHz). The basis is
+therefore widened by the static shapes of the dampers' forces, K⁻¹ Bᵀ (B: the bearing
+relative rows; load-dependent Ritz vectors, Wilson, Yuan & Dickens 1982, Earthq. Eng.
+Struct. Dyn. 10:813), and re-diagonalised
+(:func:`railbridge.modal.basis.with_damper_vectors`); Φ below stands for that widened basis.
+Accelerations are O Φ q̈ (the modes above the cut-off carry none in the EN band when the
+cut-off is twice its upper end).
 
 **Forces.** An axle of load P at x pushes down on both rails (or the girder's track line)
-with P/2 each, through the rows of :func:`railbridge.solver.track_lines.track_geometry` — the
+with P/2 each, through the rows of :func:`railbridge.structure.track_lines.track_geometry` — the
 load model of ``railbridge run`` with ``train.model = "moving_force"``. Every response is
 a sum over axles of an *influence line* s(x) evaluated at x_j(t) = x₀ + v t + o_j. The lines
 are tabulated once on a grid of step h₀ over the FE track; the time step is chosen so that
@@ -50,25 +51,26 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg as sla
-import scipy.sparse as sp
 from numpy.typing import NDArray
 from scipy.signal import fftconvolve, lfilter
 
-from railbridge.assess.observe import Observations
 from railbridge.errors import NumericalError
-from railbridge.fem import Dof, lowest_modes
-from railbridge.fem.parts import NodeKind
-from railbridge.solver.factor import factor_spd
-from railbridge.solver.track_lines import TrackGeometry
+from railbridge.modal.basis import (
+    dead_load,
+    modes_below,
+    stiffness_factor,
+    structural_damping,
+    with_damper_vectors,
+)
+from railbridge.modal.observe import Observations
 from railbridge.structure.model import Structure
-from railbridge.vehicle.static import GRAVITY_M_PER_S2
+from railbridge.structure.track_lines import TrackGeometry
 
 __all__ = [
     "GRID_STEP_M",
     "ModalModel",
     "ModalResponse",
     "TrainLines",
-    "damped_basis",
     "modal_model",
     "respond",
     "train_lines",
@@ -120,48 +122,6 @@ class ModalModel:
         return self.damping_r + b.T @ (dc[:, None] * b)
 
 
-def _modes_below(structure: Structure, cutoff_Hz: float):
-    """All modes below ``cutoff_Hz`` (at least 4), searched in growing batches."""
-    n = min(40, structure.n_dofs - 2)
-    while True:
-        modes = lowest_modes(structure.stiffness, structure.mass, n)
-        f = modes.frequencies_Hz
-        if f[-1] > cutoff_Hz or n >= structure.n_dofs - 2:
-            keep = max(4, int(np.count_nonzero(f <= cutoff_Hz)))
-            return f[:keep], modes.eigenvalues_rad2_per_s2[:keep], modes.shapes[:, :keep]
-        n = min(2 * n, structure.n_dofs - 2)
-
-
-def _with_damper_vectors(structure: Structure, factor, phi: NDArray) -> tuple[NDArray, NDArray]:
-    """Modes plus the static shapes of the bearing dampers' forces, re-diagonalised.
-
-    Ψ₀ = [Φ, K⁻¹ Bᵀ] (B: the bearing relative rows) is made M-orthonormal (Gram–Schmidt
-    against Φ, then an eigen-decomposition of the new vectors' Gram matrix, dropping those
-    below 1e-10 of the largest), and K, M projected on it are diagonalised again, so the
-    basis stays M-orthonormal with Ψᵀ K Ψ = diag(ω²). Returns (ω², Ψ) in ascending order.
-    """
-    m_mat, k_mat = structure.mass, structure.stiffness
-    y = factor.solve(np.asarray(structure.bearing_relative.T.toarray(), dtype=float))
-    y = y - phi @ (phi.T @ (m_mat @ y))
-    gram = y.T @ (m_mat @ y)
-    g_val, g_vec = np.linalg.eigh(gram)
-    keep = g_val > 1e-10 * g_val.max()
-    extra = y @ (g_vec[:, keep] / np.sqrt(g_val[keep])[None, :])
-    basis = np.hstack([phi, extra])
-    k_r = basis.T @ (k_mat @ basis)
-    m_r = basis.T @ (m_mat @ basis)  # I up to round-off; solved with it, not assumed
-    lam, rot = sla.eigh(0.5 * (k_r + k_r.T), 0.5 * (m_r + m_r.T))
-    return lam, basis @ rot
-
-
-def damped_basis(structure: Structure, cutoff_Hz: float) -> tuple[NDArray, NDArray]:
-    """(ω², Ψ): the modes below ``cutoff_Hz`` widened by the bearing dampers' static shapes
-    (:func:`_with_damper_vectors`), M-orthonormal with Ψᵀ K Ψ = diag(ω²)."""
-    _, _, phi = _modes_below(structure, cutoff_Hz)
-    factor = factor_spd(sp.csc_array(structure.stiffness), "auto")
-    return _with_damper_vectors(structure, factor, phi)
-
-
 def _lines(geometry: TrackGeometry, x: NDArray, columns: NDArray) -> NDArray:
     """Response of every column to a unit downward axle at each x: −(w_left + w_right)/2."""
     rows = geometry.rows(x)
@@ -177,34 +137,6 @@ def _lines(geometry: TrackGeometry, x: NDArray, columns: NDArray) -> NDArray:
     return out
 
 
-def _dead_load(structure: Structure, factor) -> NDArray:
-    """Reduced displacement under the structure's own weight: K u = −g M e_z, e_z = 1 on
-    every retained u_z (slave u_z follow their masters as rigid links carry translations)."""
-    ez = np.zeros(structure.n_dofs)
-    for kind in range(len(NodeKind.NAMES)):
-        ez[structure.group_dofs(kind, Dof.UZ)] = 1.0
-    return factor.solve(-GRAVITY_M_PER_S2 * (structure.mass @ ez))
-
-
-def _structural_damping(structure: Structure, phi: NDArray, lam: NDArray, zeta: float | None):
-    """C_r: the structure's C projected on Φ, or with ``zeta`` its Rayleigh part (α M + β K
-    of girders and piers) replaced by the modal damping 2 ζ ωᵢ of every basis vector.
-
-    EN 1991-2 §6.4.6.3.1 gives ζ as the lower limit for every mode; Rayleigh damping fitted
-    at f₁ and f₂ gives more above f₂ (1.6 ζ at f₃ = 35 Hz on the default bridge) and so
-    would understate the accelerations of the higher modes. The discrete dampers (track,
-    bearings) stay as they are.
-    """
-    c_r = np.asarray(phi.T @ (structure.damping @ phi))
-    if zeta is None:
-        return c_r
-    red, full = structure.full.reduction, structure.full
-    a, b = structure.rayleigh_alpha_per_s, structure.rayleigh_beta_s
-    rayleigh = a * red.matrix(full.bridge_mass) + b * red.matrix(full.bridge_stiffness)
-    c_r = c_r - np.asarray(phi.T @ (rayleigh @ phi))
-    return c_r + np.diag(2.0 * zeta * np.sqrt(np.clip(lam, 0.0, None)))
-
-
 def modal_model(
     structure: Structure,
     geometry: TrackGeometry,
@@ -218,12 +150,13 @@ def modal_model(
 
     ``grid_step_m``: h₀ of the tabulated lines; a response at speed v needs v Δt ≥ h₀.
     ``modal_damping_ratio``: None keeps the structure's Rayleigh damping (as ``railbridge
-    run``); a ratio ζ gives every basis vector 2 ζ ω instead (:func:`_structural_damping`).
+    run``); a ratio ζ gives every basis vector 2 ζ ω instead
+    (:func:`railbridge.modal.basis.structural_damping`).
     """
-    _, _, phi = _modes_below(structure, cutoff_Hz)
+    _, _, phi = modes_below(structure, cutoff_Hz)
     obs = observations.rows
-    factor = factor_spd(sp.csc_array(structure.stiffness), "auto")
-    lam, phi = _with_damper_vectors(structure, factor, phi)
+    factor = stiffness_factor(structure)
+    lam, phi = with_damper_vectors(structure, factor, phi)
     f = np.sqrt(np.clip(lam, 0.0, None)) / (2.0 * np.pi)
     # K⁻¹ Oᵀ: the static response of every observation to a unit load anywhere
     flex = factor.solve(np.asarray(obs.T.toarray(), dtype=float))
@@ -234,8 +167,8 @@ def modal_model(
     static_lines = _lines(geometry, x, flex)
     # the modal part of the static response, Σ_i (OΦ)_i s_i(x) / ω_i², is removed
     residual = static_lines - (modal_lines / lam[None, :]) @ obs_modal.T
-    u_dead = _dead_load(structure, factor)
-    damping_r = _structural_damping(structure, phi, lam, modal_damping_ratio)
+    u_dead = dead_load(structure, factor)
+    damping_r = structural_damping(structure, phi, lam, modal_damping_ratio)
     return ModalModel(
         structure=structure,
         observations=observations,

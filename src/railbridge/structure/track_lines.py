@@ -26,24 +26,32 @@ diagonal (they are still in the state update, which uses the full columns).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Protocol
 
 import numpy as np
 import scipy.sparse as sp
 from numpy.typing import NDArray
 
 from railbridge.fem import Dof
-from railbridge.solver.kernels import (
+from railbridge.structure.line_kernels import (
     accumulate_columns,
     gather_rows,
     locate_on_line,
     scatter_rows,
 )
-from railbridge.solver.structural import StructuralNewmark
 from railbridge.structure.model import Structure
 from railbridge.track.builder import RAIL_HALF_GAUGE_M
 from railbridge.track.rail import rail_by_name
 
 __all__ = ["ContactRows", "TrackGeometry", "track_geometry"]
+
+
+class EffectiveStiffness(Protocol):
+    """What the Green's functions need of an integrator: solves with its K_eff
+    (:class:`railbridge.solver.structural.StructuralNewmark`)."""
+
+    def solve(self, rhs: NDArray) -> NDArray: ...
+
 
 _GREEN_DROP = 1e-8
 _GREEN_CHUNK = 256
@@ -99,7 +107,7 @@ class TrackGeometry:
         self.x_range = (min(li.x[0] for li in left), max(li.x[-1] for li in left))
         self.green: sp.csc_array | None = None
         self.blocks: NDArray | None = None
-        self._integrator: StructuralNewmark | None = None
+        self._integrator: EffectiveStiffness | None = None
 
     # ------------------------------------------------------------------ rows
     def _locate(self, lines: list[_Line], x: NDArray):
@@ -132,7 +140,7 @@ class TrackGeometry:
         return ContactRows(dofs, vertical, lateral, st)
 
     # ------------------------------------------------------------------ Green's functions
-    def use_integrator(self, integrator: StructuralNewmark) -> None:
+    def use_integrator(self, integrator: EffectiveStiffness) -> None:
         """Attach the integrator whose K_eff⁻¹ the Green's functions are of.
 
         They are computed on first need (:meth:`compliance`, or :meth:`response` of a
@@ -149,7 +157,7 @@ class TrackGeometry:
                 raise RuntimeError("use_integrator(integrator) must come first")
             self._compute_green(self._integrator)
 
-    def _compute_green(self, integrator: StructuralNewmark) -> None:
+    def _compute_green(self, integrator: EffectiveStiffness) -> None:
         """Compute the Green's columns and the 20 × 20 station blocks (once per run)."""
         support = np.unique(
             np.concatenate([li.dofs[li.dofs >= 0] for li in self.left + self.right])

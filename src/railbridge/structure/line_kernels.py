@@ -1,0 +1,113 @@
+"""Compiled loops that place points on the structure's track lines (numba).
+
+Where a wheel touches a rail or the girder's track line, and the loads and displacements of
+such points (:mod:`railbridge.structure.track_lines`): each kernel does the same
+floating-point operations in the same order as the NumPy expression it replaces, so results
+do not change; ``cache=True`` keeps the compiled code beside the source.
+"""
+
+from __future__ import annotations
+
+import numba
+import numpy as np
+from numpy.typing import NDArray
+
+__all__ = [
+    "accumulate_columns",
+    "gather_rows",
+    "locate_on_line",
+    "scatter_rows",
+]
+
+
+@numba.njit(cache=True, nogil=True)
+def accumulate_columns(
+    indptr: NDArray, indices: NDArray, data: NDArray, columns: NDArray, weights: NDArray, n: int
+) -> NDArray:
+    r"""Σ_k w_k G[:, c_k] of a CSC matrix G, as a dense vector of length n.
+
+    The state update of the coupled step, u ← u + K_eff⁻¹ Rᵀ ΔF, with the stored Green's
+    columns (:mod:`railbridge.structure.track_lines`): for the ~20 loaded DOFs of each
+    wheelset it adds ~10³ entries each, without building index arrays.
+    """
+    out = np.zeros(n)
+    for k in range(columns.size):
+        c = columns[k]
+        w = weights[k]
+        for p in range(indptr[c], indptr[c + 1]):
+            out[indices[p]] += data[p] * w
+    return out
+
+
+@numba.njit(cache=True, nogil=True)
+def locate_on_line(x, line_x, line_dofs, y_off, z_off, station0, dofs, vert, lat, station):
+    """Contact rows of the points ``x`` that lie on one line (others are left untouched).
+
+    For a point in element [x_e, x_e+1] of length L at ξ = (x − x_e)/L, with cubic Hermite
+    functions N₁…N₄ of ξ: vertical w = N₁ u_z,a − N₂ L θ_y,a + N₃ u_z,b − N₄ L θ_y,b
+    (θ_y = −dw/dx) plus y_off θ_x interpolated linearly; lateral v = N₁ u_y,a + N₂ L θ_z,a +
+    N₃ u_y,b + N₄ L θ_z,b (θ_z = +dv/dx) minus z_off θ_x (:mod:`railbridge.structure.track_lines`).
+    Columns per node: 0 u_z, 1 θ_y, 2 u_y, 3 θ_z, 4 θ_x; a removed DOF (−1) gets 0.
+    """
+    n_nodes = line_x.size
+    for k in range(x.size):
+        xk = x[k]
+        if xk < line_x[0] or xk > line_x[n_nodes - 1]:
+            continue
+        e = np.searchsorted(line_x, xk, side="right") - 1
+        e = min(max(e, 0), n_nodes - 2)
+        length = line_x[e + 1] - line_x[e]
+        xi = min(max((xk - line_x[e]) / length, 0.0), 1.0)
+        x2, x3 = xi * xi, xi * xi * xi
+        h0, h1, h2, h3 = 1 - 3 * x2 + 2 * x3, xi - 2 * x2 + x3, 3 * x2 - 2 * x3, -x2 + x3
+        for j in range(10):
+            dofs[k, j] = line_dofs[e + j // 5, j % 5]
+            vert[k, j] = 0.0
+            lat[k, j] = 0.0
+        vert[k, 0], vert[k, 1] = h0, -h1 * length
+        vert[k, 5], vert[k, 6] = h2, -h3 * length
+        vert[k, 4], vert[k, 9] = y_off * (1.0 - xi), y_off * xi
+        lat[k, 2], lat[k, 3] = h0, h1 * length
+        lat[k, 7], lat[k, 8] = h2, h3 * length
+        lat[k, 4], lat[k, 9] = -z_off * (1.0 - xi), -z_off * xi
+        for j in range(10):
+            if dofs[k, j] < 0:
+                vert[k, j] = 0.0
+                lat[k, j] = 0.0
+        station[k] = station0 + e
+
+
+@numba.njit(cache=True, nogil=True)
+def gather_rows(u, dofs, vertical, lateral):
+    """Vertical and lateral displacement (n, 2) of the contact points: Σ_k coef · u[dof_k]
+    over each row's 20 DOFs (a removed DOF, −1, contributes nothing)."""
+    n, n_k = dofs.shape
+    w = np.zeros((n, 2))
+    y = np.zeros((n, 2))
+    for i in range(n):
+        for k in range(n_k):
+            d = dofs[i, k]
+            if d < 0:
+                continue
+            x = u[d]
+            for s in range(2):
+                w[i, s] += vertical[i, s, k] * x
+                y[i, s] += lateral[i, s, k] * x
+    return w, y
+
+
+@numba.njit(cache=True, nogil=True)
+def scatter_rows(dofs, vertical, lateral, vertical_N, lateral_N, n_dofs):
+    """Nodal load vector (n_dofs,) of contact forces (n, 2) through the rows' coefficients."""
+    f = np.zeros(n_dofs)
+    n, n_k = dofs.shape
+    for i in range(n):
+        for k in range(n_k):
+            d = dofs[i, k]
+            if d < 0:
+                continue
+            acc = 0.0
+            for s in range(2):
+                acc += vertical[i, s, k] * vertical_N[i, s] + lateral[i, s, k] * lateral_N[i, s]
+            f[d] += acc
+    return f
