@@ -103,12 +103,16 @@ def run(
     # the light imports first: a bad scenario is refused before the solver is imported
     from railbridge.outputs import atomic_path, check_output_path
     from railbridge.params import load_scenario
-    from railbridge.results import stored_scenario
 
     if from_result is not None and scenario is not None:
         raise InputError("give SCENARIO or --from RESULT, not both")
     check_output_path(output, inputs=[scenario, from_result], what="result")
-    sc = stored_scenario(from_result) if from_result is not None else load_scenario(scenario)
+    if from_result is not None:
+        from railbridge.results import stored_scenario  # reads NetCDF: xarray, only here
+
+        sc = stored_scenario(from_result)
+    else:
+        sc = load_scenario(scenario)
     scenario = scenario or from_result
     estimate = checked_preflight(sc, scenario, max_memory)
     from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
