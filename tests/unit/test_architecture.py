@@ -204,7 +204,7 @@ def test_every_track_builder_answers_the_checks_before_a_build():
     """Preflight asks the builder class; a new track type must answer every question."""
     from railbridge.structure.build import TRACK_BUILDERS
 
-    asked = ("check", "estimate_dofs", "closed_form_support", "load_line", "wheel_start_m")
+    asked = ("check", "estimate_dofs", "load_line", "wheel_start_m")
     for model, builder in TRACK_BUILDERS.items():
         missing = [name for name in (*asked, "BALLASTED") if not hasattr(builder, name)]
         assert not missing, f"{model.value}: {builder.__name__} lacks {missing}"

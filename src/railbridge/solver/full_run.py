@@ -141,10 +141,13 @@ def _vertical_contact(p_prev, comp, series, rail_z_fixed, delta0, cp, g_hertz):
 
 
 @dataclass
-class _LateralSupports:
-    """Lateral SDOF rail supports, integrated implicitly (Newmark, like the structure),
-    because the creep force couples them to the wheel like a stiff damper (f22 / v ≈
-    8e4 N s/m on ~70 kg). State (n_ws, 2): displacement, velocity, acceleration."""
+class _ImplicitSupports:
+    """SDOF rail supports of the reduced track, integrated implicitly (Newmark, like the
+    structure). Laterally the creep force couples them to the wheel like a stiff damper (f22
+    / v ≈ 8e4 N s/m on ~70 kg); vertically the Hertz spring (≈ 1.4e9 N/m on ~90 kg) would
+    bound an explicit step at ≈ 0.26 ms. ``sign``: +1 when the wheel's force F pushes the
+    support in its positive direction (lateral Q), −1 when it pushes it back (vertical P,
+    down). State (n_ws, 2): displacement, velocity, acceleration."""
 
     k: float
     m: float
@@ -152,23 +155,24 @@ class _LateralSupports:
     ys: NDArray
     vs: NDArray
     acc: NDArray
+    sign: float = 1.0
 
-    def predict(self, c, q_prev: NDArray, one_minus: NDArray, alpha: NDArray):
+    def predict(self, c, f_prev: NDArray, one_minus: NDArray, alpha: NDArray):
         """Support motion under the previous force share, its compliance and series term."""
         a0, a1, a2, a3, a4, a5 = c
         k_eff = self.k + a1 * self.c + a0 * self.m
         hist = self.m * (a0 * self.ys + a2 * self.vs + a3 * self.acc) + self.c * (
             a1 * self.ys + a4 * self.vs + a5 * self.acc
         )
-        ys_star = (one_minus * q_prev + hist) / k_eff
+        ys_star = (self.sign * one_minus * f_prev + hist) / k_eff
         vs_star = a1 * (ys_star - self.ys) - a4 * self.vs - a5 * self.acc
         return ys_star, vs_star, one_minus**2 / k_eff, 2.0 * alpha[:, None] * one_minus / self.k
 
-    def update(self, c, dt: float, ys_star: NDArray, one_minus: NDArray, dq: NDArray) -> None:
-        """Newmark update with the force change ΔQ of the step."""
+    def update(self, c, dt: float, ys_star: NDArray, one_minus: NDArray, df: NDArray) -> None:
+        """Newmark update with the force change ΔF of the step."""
         a0, a1, a2, a3, _, _ = c
         k_eff = self.k + a1 * self.c + a0 * self.m
-        ys_new = ys_star + one_minus * dq / k_eff
+        ys_new = ys_star + self.sign * one_minus * df / k_eff
         acc_new = a0 * (ys_new - self.ys) - a2 * self.vs - a3 * self.acc
         self.vs = self.vs + 0.5 * dt * (self.acc + acc_new)
         self.ys, self.acc = ys_new, acc_new
@@ -209,6 +213,18 @@ def _wheel_kinematics(veh: ZhaiState, transfer: NDArray, n_cars: int):
     cp = np.einsum("sxd,nd->nsx", transfer, qw)
     cpd = np.einsum("sxd,nd->nsx", transfer, qwd)
     return qw, qwd, cp, cpd
+
+
+def _rail_vertical(vertical, c, comp, p_prev, one_minus, alpha, w_fe):
+    """Vertical rail at the contacts before ΔP: the support motion z* under the previous
+    force share and the rail's height (1 − α) z* + ``w_fe``; the supports' compliance is
+    added to ``comp`` in place. Rigid supports (None): the FE rail's ``w_fe`` only."""
+    if vertical is None:
+        return 0.0, w_fe
+    zs_star, _, c_sup, _ = vertical.predict(c, p_prev, one_minus, alpha)
+    comp[:, 0, 0] += c_sup[:, 0]  # one support under each rail, (n_ws, 1)
+    comp[:, 1, 1] += c_sup[:, 0]
+    return zs_star, one_minus * zs_star + w_fe
 
 
 def _lateral_rail(lateral, c, comp, q_prev, one_minus, alpha):
@@ -310,15 +326,17 @@ def simulate_full(
     veh, z_static = _static_start(train, system, setup, p0)
     s_int = np.zeros((n_cars, system.n_internal_per_car))
     sdot_prev = np.zeros_like(s_int)
-    sup_z = ZhaiState(z_static.copy(), np.zeros((n_ws, 2)), np.zeros((n_ws, 2)))
     state = NewmarkState(np.zeros(n), np.zeros(n), np.zeros(n))
     p_prev = p0.copy()
     q_prev = np.zeros((n_ws, 2))
     recorder = _Recorder.create(setup.n_steps, setup.observe, train, p0)
     x_start = setup.leading_axle_start_m + offsets
     kz, mz, cz = _support_terms(setup.vertical_support)
-    lateral = _LateralSupports(
+    lateral = _ImplicitSupports(
         *_support_terms(setup.lateral_support), *(np.zeros((n_ws, 2)) for _ in range(3))
+    )
+    vertical = _ImplicitSupports(
+        kz, mz, cz, z_static.copy(), np.zeros((n_ws, 2)), np.zeros((n_ws, 2)), sign=-1.0
     )
     rigid = not math.isfinite(kz)
 
@@ -328,8 +346,6 @@ def simulate_full(
         # 1. explicit predictions
         veh = zhai_predict(veh, dt)
         s_int = s_int + dt * sdot_prev  # Maxwell relaxation times (≥ 5 ms) ≫ Δt: Euler suffices
-        if not rigid:
-            sup_z = zhai_predict(sup_z, dt)
         alpha = (
             np.ones(n_ws)
             if rigid
@@ -351,7 +367,9 @@ def simulate_full(
             if rigid
             else np.repeat(2.0 * alpha[:, None] * one_minus / kz, 2, axis=1)
         )
-        rail_z_fixed = (0.0 if rigid else one_minus * sup_z.x) + w0 + z_irr
+        zs_star, rail_z_fixed = _rail_vertical(
+            None if rigid else vertical, integrator.c, comp, p_prev, one_minus, alpha, w0 + z_irr
+        )
         # 3. vertical contact forces
         dp, delta = _vertical_contact(p_prev, comp, series, rail_z_fixed, delta0, cp, g_hertz)
         # 4. lateral forces, explicit in the rail's lateral motion
@@ -384,7 +402,7 @@ def simulate_full(
         u_new = u0 + geometry.response(rows, -dp, dq)
         state = integrator.finish(state, u_new)
         if not rigid:
-            sup_z.a = (-kz * sup_z.x - cz * sup_z.v - one_minus * p) / mz
+            vertical.update(integrator.c, dt, zs_star, one_minus, dp)
             lateral.update(integrator.c, dt, ys_star, one_minus, dq)
         qdd, sdot = _vehicle_rates(train, system, veh, s_int, forces, transfer)
         veh.a = qdd

@@ -196,36 +196,32 @@ def _full_consist(cfg: TrainConfig) -> Consist:
     return Consist(train, offsets, _static_axle_loads_N(train))
 
 
-def check_full_time_step(dt: float, law: WheelRailLaw, support: RailSupport | None, train) -> None:
-    """Refuse a time step above the explicit subsystems' accuracy limit (exit status 2).
+def check_full_time_step(dt: float, law: WheelRailLaw, train) -> None:
+    """Refuse a time step above the explicit vehicle's accuracy limit (exit status 2).
 
-    The stiffest explicit mode is the wheel on its linearised Hertz spring, k_H = (3/2)
-    P0^{1/3} / G (Zhai, *Vehicle–Track Coupled Dynamics*, 2020, §3), over the rail
-    support's effective mass; the limit is Ω = ω_max Δt ≤ :data:`MAX_OMEGA_DT`. The Hertz
-    spring dominates ω (k_H ≈ 1.4e9 N/m against a rail support of ≈ 1e8 N/m), so the
-    track's closed-form support bound gives a limit within a few % of the FE one.
+    The vehicles are explicit (Zhai's method); their stiffest mode is the wheel on its
+    linearised Hertz spring, k_H = (3/2) P0^{1/3} / G (Zhai, *Vehicle–Track Coupled
+    Dynamics*, 2020, §3), over half a wheelset's mass; the limit is Ω = ω_max Δt ≤
+    :data:`MAX_OMEGA_DT`. The rail beneath (the FE rails, and the reduced track's supports
+    off the FE window) is integrated implicitly, so a stiffer or lighter rail support does
+    not lower the limit: it only adds compliance in series with the Hertz spring.
     """
     p0 = float(np.mean(train.static_wheel_loads_N))
     k_hertz = 1.5 * p0 ** (1 / 3) / law.hertz_constant_m_per_N23
     m_wheel = 0.5 * min(car.wheelset.mass_kg for car, _ in train.cars)  # the lightest: ω max
-    omegas = [math.sqrt(2.0 * k_hertz / (2.0 * m_wheel))]
-    if support is not None:
-        omegas.append(math.sqrt((support.stiffness_N_per_m + k_hertz) / support.mass_kg))
-    limit = MAX_OMEGA_DT / max(omegas)
+    omega = math.sqrt(2.0 * k_hertz / (2.0 * m_wheel))
+    limit = MAX_OMEGA_DT / omega
     if dt > limit:
         raise InputError(
             f"[run] time_step_s = {dt:g} s is above the accuracy limit {limit:.3g} s of the "
-            f"explicit wheel-rail/rail-support integration (ω_max = {max(omegas):.0f} rad/s, "
-            f"Ω = ω Δt ≤ {MAX_OMEGA_DT:g}); allowed: time_step_s <= {limit:.3g}"
+            f"explicit wheel on its Hertz spring (ω = {omega:.0f} rad/s, Ω = ω Δt ≤ "
+            f"{MAX_OMEGA_DT:g}); allowed: time_step_s <= {limit:.3g}"
         )
 
 
 def _check_full(scenario: Scenario, passage: Passage, track: type[TrackBuilder]) -> None:
     check_full_time_step(
-        scenario.run.time_step_s,
-        wheel_rail_law(scenario, passage.vehicle),
-        track.closed_form_support(scenario.track),
-        passage.vehicle,
+        scenario.run.time_step_s, wheel_rail_law(scenario, passage.vehicle), passage.vehicle
     )
 
 

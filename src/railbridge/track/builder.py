@@ -11,8 +11,7 @@ the wheels run on and the rail-support values the solver's reduced track needs.
 Before anything is built, the builder *class* answers what a run's checks ask of its track
 type (``railbridge scenario check``, :mod:`railbridge.solver.preflight`): :meth:`check`
 refuses a layout it cannot build, :meth:`estimate_dofs` its share of the structure's
-size, :meth:`closed_form_support` the rail support the time-step limit needs,
-:meth:`load_line` the element the wheels' loads run along, :meth:`wheel_start_m` where a
+size, :meth:`load_line` the element the wheels' loads run along, :meth:`wheel_start_m` where a
 wheel may start. :class:`RailedTrack` holds these for the track types with FE rails.
 
 FE rails (both track types with rails): two 3D beams at y = track ± :data:`RAIL_HALF_GAUGE_M`
@@ -33,7 +32,6 @@ from railbridge.errors import InputError
 from railbridge.fem.parts import ModelParts, NodeKind
 from railbridge.params.scenario import BridgeConfig, TrackConfig
 from railbridge.track.rail import rail_beam_section, rail_by_name
-from railbridge.track.reduced import RailSupport, boef_support
 
 __all__ = [
     "RAIL_HALF_GAUGE_M",
@@ -154,11 +152,6 @@ class TrackBuilder(Protocol):
         ...
 
     @staticmethod
-    def closed_form_support(track: TrackConfig) -> RailSupport | None:
-        """A stiff bound of the rail's vertical point support (None: no rails)."""
-        ...
-
-    @staticmethod
     def load_line(track: TrackConfig) -> tuple[float, str]:
         """The longest element of the line the loads run along, and its name in messages."""
         ...
@@ -222,28 +215,6 @@ class RailedTrack:
         per_bay_on, per_bay_off = cls.DOFS_PER_BAY
         rails = 12.0 * length / track.rail_element_length_m
         return int(rails + (per_bay_on * on_bridge + per_bay_off * (length - on_bridge)) / spacing)
-
-    @classmethod
-    def closed_form_support(cls, track: TrackConfig) -> RailSupport:
-        """Vertical rail support from the closed form, before any build.
-
-        The static point stiffness of a rail on its discrete supports alone, k = 2 k_f / β
-        with the foundation modulus k_f = k_support / s and β = (k_f / 4EI)^{1/4} (Hetényi
-        1946), bounds the FE rail's from above (the slab, the mortar or the ballast are in
-        series with the supports), so the time-step limit it gives is on the safe side.
-        """
-        spec = cls.support_spec(track)
-        rail = rail_by_name(track.rail)
-        ei = rail.youngs_modulus_Pa * rail.vertical_second_moment_m4
-        k_f = spec.vertical_stiffness_N_per_m / spec.spacing_m
-        beta = (k_f / (4.0 * ei)) ** 0.25
-        return boef_support(
-            2.0 * k_f / beta,
-            ei,
-            rail.mass_per_length_kg_per_m,
-            k_f,
-            spec.vertical_damping_N_s_per_m / spec.spacing_m,
-        )
 
     @staticmethod
     def load_line(track: TrackConfig) -> tuple[float, str]:

@@ -52,11 +52,6 @@ class NoTrack:
         return 6 * (bridge.n_spans * per_span + pier_nodes + 4 * bridge.n_spans)
 
     @staticmethod
-    def closed_form_support(track: TrackConfig) -> None:
-        """No rails."""
-        return None
-
-    @staticmethod
     def load_line(track: TrackConfig) -> tuple[float, str]:
         """The girder's elements."""
         return TRACKLESS_GIRDER_ELEMENT_M, "girder element (at most)"

@@ -81,8 +81,8 @@ MATRIX = [
         {"s.toml": _toml('[train]\nvehicle = "ice3"\n')},
         ("scenario", "check", "{tmp}/s.toml"), 2, "vehicle = 'ice3' is not a vehicle"),
     Row("dt-above-limit", 4, "Δt above the full model's limit, in `scenario check`",
-        {"s.toml": _toml("[run]\ntime_step_s = 5e-4\noutput_interval_s = 1e-3\n")},
-        ("scenario", "check", "{tmp}/s.toml"), 2, "is above the accuracy limit 0.000263 s"),
+        {"s.toml": _toml("[run]\ntime_step_s = 1e-3\noutput_interval_s = 1e-3\n")},
+        ("scenario", "check", "{tmp}/s.toml"), 2, "is above the accuracy limit 0.000813 s"),
     Row("out-under-file", 5, "`run -o FILE/r.nc` (a parent is a file)", {"f": "BYTES:x"},
         ("run", "-o", "{tmp}/f/r.nc"), 2, "cannot write the result: a parent is a file"),
     Row("tiny-dt", 6, "`time_step_s = 1e-9`",
@@ -336,7 +336,7 @@ def test_run_refuses_a_too_large_time_step_before_any_build(tmp_path, monkeypatc
 
     monkeypatch.setattr("railbridge.solver.run.build_structure", no_build)
     path = tmp_path / "s.toml"
-    path.write_text(_toml("[run]\ntime_step_s = 5e-4\noutput_interval_s = 1e-3\n"))
+    path.write_text(_toml("[run]\ntime_step_s = 1e-3\noutput_interval_s = 1e-3\n"))
     result = CliRunner().invoke(main, ["run", str(path), "-o", str(tmp_path / "r.nc")])
     assert result.exit_code == 2 and "accuracy limit" in result.stderr
 

@@ -96,6 +96,24 @@ def test_crawling_train_gives_the_static_deflection():
     assert float(ds.max_midspan_vertical_displacement) == pytest.approx(max(static), rel=1e-3)
 
 
+@pytest.mark.slow
+def test_a_larger_time_step_gives_the_same_answer_on_slab_track():
+    """Issue 27: the reduced track's vertical supports are implicit (Newmark), as the
+    lateral ones, so Δt is bounded by the explicit wheel on its Hertz spring (0.81 ms), not
+    by the support's stiffness (0.26 ms before). One car on the default bridge, where the
+    wheels start on the supports and blend onto the FE rails: at 5e-4 s every summary is
+    within 0.5 % of 2e-4 s (the issue's bar for the same answer; seen: ≤ 0.32 %)."""
+    runs = {}
+    for dt in (2e-4, 5e-4):
+        sc = scenario_from_dict(
+            {"train": {"n_cars": 1}, "run": {"time_step_s": dt, "output_interval_s": 1e-3}}
+        )
+        runs[dt] = run_scenario(sc)
+    fine, coarse = runs[2e-4], runs[5e-4]
+    for name in (str(v) for v in fine.data_vars if str(v).startswith("max_")):
+        assert float(coarse[name]) == pytest.approx(float(fine[name]), rel=5e-3), name
+
+
 def test_too_large_time_step_is_refused():
     sc = scenario_from_dict(
         {**TINY, "run": {**TINY["run"], "time_step_s": 5e-3, "output_interval_s": 5e-3}}
