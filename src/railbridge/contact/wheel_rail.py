@@ -39,7 +39,14 @@ from numpy.typing import NDArray
 from railbridge.contact.creep import kalker_coefficients, she_ratio
 from railbridge.contact.hertz import contact_ellipse, hertz_point
 
-__all__ = ["WheelRailForces", "WheelRailLaw", "reference_constants", "wheelset_forces"]
+__all__ = [
+    "WheelRailForces",
+    "WheelRailLaw",
+    "law_constants",
+    "reference_constants",
+    "wheel_force",
+    "wheelset_forces",
+]
 
 
 @dataclass(frozen=True)
@@ -117,21 +124,7 @@ def wheelset_forces(
     def flat(x: NDArray, *tail: int) -> NDArray:
         return np.ascontiguousarray(x, dtype=float).reshape(-1, *tail)
 
-    constants = np.array(
-        [
-            law.hertz_constant_m_per_N23,
-            *reference,
-            law.equivalent_conicity,
-            law.wheel_radius_m,
-            law.half_gauge_m,
-            law.contact_angle_rad,
-            law.contact_angle_gradient_per_m,
-            law.friction_coefficient,
-            law.flange_clearance_m,
-            law.flange_stiffness_N_per_m,
-            speed_m_per_s,
-        ]
-    )
+    constants = law_constants(law, reference, speed_m_per_s)
     out = _wheel_forces(
         flat(delta, 2),
         flat(y_rel_m),
@@ -147,26 +140,65 @@ def wheelset_forces(
     )
 
 
+def law_constants(
+    law: WheelRailLaw, reference: tuple[float, float, float, float], speed_m_per_s: float
+) -> NDArray:
+    """The law's constants as one array for the compiled kernels (:func:`wheel_force`):
+    G, f11, f22, f23, N_ref, λ, r₀, b, δ₀, ε, μ, c, k_f, v."""
+    return np.array(
+        [
+            law.hertz_constant_m_per_N23,
+            *reference,
+            law.equivalent_conicity,
+            law.wheel_radius_m,
+            law.half_gauge_m,
+            law.contact_angle_rad,
+            law.contact_angle_gradient_per_m,
+            law.friction_coefficient,
+            law.flange_clearance_m,
+            law.flange_stiffness_N_per_m,
+            speed_m_per_s,
+        ]
+    )
+
+
+@numba.njit(cache=True, nogil=True)
+def wheel_force(d, y, ydot, yaw, yaw_rate, spin_rate, side, constants):
+    """The module docstring's forces at one wheel (``side`` 0 left, 1 right), compiled: the
+    time loop evaluates them three times per step. Returns P, Q on the rail, longitudinal
+    force on the rail, flange force (``constants``: :func:`law_constants`)."""
+    g, f11r, f22r, f23r = constants[0], constants[1], constants[2], constants[3]
+    n_ref, lam, r0, b = constants[4], constants[5], constants[6], constants[7]
+    angle, gradient, mu = constants[8], constants[9], constants[10]
+    clearance, k_flange, v = constants[11], constants[12], constants[13]
+    sign = 1.0 if side == 0 else -1.0  # left, right
+    n = hertz_point(d, g)
+    scale = (n / n_ref) ** (2.0 / 3.0)  # Kalker's coefficients ∝ (ab) ∝ N^{2/3}
+    angle_s = angle + sign * gradient * y
+    xi_x = -sign * (lam * y / r0) - (sign * b * yaw_rate + r0 * spin_rate) / v
+    xi_y = ydot / v - yaw
+    phi = yaw_rate / v - sign * angle_s / r0
+    fx = -f11r * scale * xi_x
+    fy = -f22r * scale * xi_y - f23r * scale**1.5 * phi  # (ab)^{3/2} ∝ N
+    # Shen–Hedrick–Elkins saturation, zero without contact
+    limit = mu * n
+    f = math.hypot(fx, fy)
+    k = 0.0
+    if limit > 0.0 and f > 0.0:
+        x = f / limit
+        k = limit * she_ratio(x) / f
+    fx *= k
+    fy *= k
+    # flange: the left wheel's flange meets the left rail when the wheelset moves left
+    over = max(sign * y - clearance, 0.0)
+    fl = k_flange * over
+    return n, -(fy - sign * n * math.sin(angle_s) - sign * fl), -fx, fl
+
+
 @numba.njit(cache=True, nogil=True)
 def _wheel_forces(delta, y, ydot, yaw, yaw_rate, spin_rate, constants):
-    """The module docstring's forces, wheel by wheel (compiled: the time loop calls this
-    three times per step). Returns P, Q on the rail, longitudinal on the rail, flange."""
-    (g, f11r, f22r, f23r, n_ref, lam, r0, b, angle, gradient, mu, clearance, k_flange, v) = (
-        constants[0],
-        constants[1],
-        constants[2],
-        constants[3],
-        constants[4],
-        constants[5],
-        constants[6],
-        constants[7],
-        constants[8],
-        constants[9],
-        constants[10],
-        constants[11],
-        constants[12],
-        constants[13],
-    )
+    """:func:`wheel_force` wheel by wheel. Returns P, Q on the rail, longitudinal on the
+    rail, flange (each (m, 2))."""
     m = delta.shape[0]
     normal = np.zeros((m, 2))
     lateral = np.zeros((m, 2))
@@ -174,31 +206,12 @@ def _wheel_forces(delta, y, ydot, yaw, yaw_rate, spin_rate, constants):
     flange = np.zeros((m, 2))
     for i in range(m):
         for s in range(2):
-            sign = 1.0 if s == 0 else -1.0  # left, right
-            d = delta[i, s]
-            n = hertz_point(d, g)
-            scale = (n / n_ref) ** (2.0 / 3.0)  # Kalker's coefficients ∝ (ab) ∝ N^{2/3}
-            angle_s = angle + sign * gradient * y[i]
-            xi_x = -sign * (lam * y[i] / r0) - (sign * b * yaw_rate[i] + r0 * spin_rate[i]) / v
-            xi_y = ydot[i, s] / v - yaw[i]
-            phi = yaw_rate[i] / v - sign * angle_s / r0
-            fx = -f11r * scale * xi_x
-            fy = -f22r * scale * xi_y - f23r * scale**1.5 * phi  # (ab)^{3/2} ∝ N
-            # Shen–Hedrick–Elkins saturation, zero without contact
-            limit = mu * n
-            f = math.hypot(fx, fy)
-            k = 0.0
-            if limit > 0.0 and f > 0.0:
-                x = f / limit
-                k = limit * she_ratio(x) / f
-            fx *= k
-            fy *= k
-            # flange: the left wheel's flange meets the left rail when the wheelset moves left
-            over = max(sign * y[i] - clearance, 0.0)
-            fl = k_flange * over
+            n, q, fx, fl = wheel_force(
+                delta[i, s], y[i], ydot[i, s], yaw[i], yaw_rate[i], spin_rate[i], s, constants
+            )
             normal[i, s] = n
-            lateral[i, s] = -(fy - sign * n * math.sin(angle_s) - sign * fl)
-            longitudinal[i, s] = -fx
+            lateral[i, s] = q
+            longitudinal[i, s] = fx
             flange[i, s] = fl
     return normal, lateral, longitudinal, flange
 

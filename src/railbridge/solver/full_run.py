@@ -31,12 +31,24 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.sparse as sp
 from numpy.typing import NDArray
 
-from railbridge.contact.wheel_rail import WheelRailLaw, reference_constants, wheelset_forces
+from railbridge.contact.wheel_rail import (
+    WheelRailForces,
+    WheelRailLaw,
+    law_constants,
+    reference_constants,
+)
 from railbridge.errors import NumericalError
 from railbridge.irregularity.samples import IrregularitySample
-from railbridge.solver.kernels import hertz_newton
+from railbridge.solver.kernels import (
+    hertz_newton,
+    lateral_newton,
+    observe_into,
+    support_predict,
+    support_update,
+)
 from railbridge.solver.structural import NewmarkState, StructuralNewmark
 from railbridge.solver.zhai import ZhaiState, zhai_predict
 from railbridge.structure.track_lines import TrackGeometry
@@ -158,51 +170,42 @@ class _ImplicitSupports:
     sign: float = 1.0
 
     def predict(self, c, f_prev: NDArray, one_minus: NDArray, alpha: NDArray):
-        """Support motion under the previous force share, its compliance and series term."""
-        a0, a1, a2, a3, a4, a5 = c
-        k_eff = self.k + a1 * self.c + a0 * self.m
-        hist = self.m * (a0 * self.ys + a2 * self.vs + a3 * self.acc) + self.c * (
-            a1 * self.ys + a4 * self.vs + a5 * self.acc
-        )
-        ys_star = (self.sign * one_minus * f_prev + hist) / k_eff
-        vs_star = a1 * (ys_star - self.ys) - a4 * self.vs - a5 * self.acc
-        return ys_star, vs_star, one_minus**2 / k_eff, 2.0 * alpha[:, None] * one_minus / self.k
+        """Support motion under the previous force share, its compliance and series term
+        (:func:`railbridge.solver.kernels.support_predict`)."""
+        return support_predict(
+            self.k, self.m, self.c, self.sign, c, self.ys, self.vs, self.acc, f_prev,
+            one_minus, alpha,
+        )  # fmt: skip
 
     def update(self, c, dt: float, ys_star: NDArray, one_minus: NDArray, df: NDArray) -> None:
         """Newmark update with the force change ΔF of the step."""
-        a0, a1, a2, a3, _, _ = c
-        k_eff = self.k + a1 * self.c + a0 * self.m
-        ys_new = ys_star + self.sign * one_minus * df / k_eff
-        acc_new = a0 * (ys_new - self.ys) - a2 * self.vs - a3 * self.acc
-        self.vs = self.vs + 0.5 * dt * (self.acc + acc_new)
-        self.ys, self.acc = ys_new, acc_new
+        self.ys, self.vs, self.acc = support_update(
+            self.k, self.m, self.c, self.sign, c, dt, self.ys, self.vs, self.acc, ys_star,
+            one_minus, df,
+        )  # fmt: skip
 
 
-def _lateral_contact(
-    law, creep_ref, delta, base, c_dyn, series_y, q_prev, qw, qwd, cpd, yaw_rel, a1, v
-):
+def _lateral_contact(constants, delta, base, c_dyn, series_y, q_prev, qw, qwd, cpd, yaw_rel, a1):
     """Quasi-Newton on the lateral forces Q with the rail's lateral compliance at the contact
-    (FE Green's functions and the implicit rail supports); returns the wheelset forces of
-    the final evaluation. ``base`` = (y, ẏ) of the rail at the contact before ΔQ."""
-    y_base, yd_base = base
-    q_new = q_prev.copy()
-    # _LATERAL_ITERATIONS quasi-Newton updates of Q, then the final evaluation's forces
-    for iteration in range(_LATERAL_ITERATIONS + 1):
-        dq = q_new - q_prev
-        y_rail = y_base + c_dyn * dq + series_y * q_new
-        yd_rail = yd_base + a1 * c_dyn * dq
-        y_rel = qw[:, 0] - y_rail.mean(axis=1)
-        ydot_c_rel = cpd[:, :, 1] - yd_rail
-        forces = wheelset_forces(
-            law, creep_ref, delta, y_rel, ydot_c_rel, yaw_rel, qwd[:, 4], qwd[:, 3], v
-        )
-        if iteration == _LATERAL_ITERATIONS:
-            break
-        # dQ/dẏ_rail = −f22 / v (unsaturated creep); saturation only slows convergence
-        f22 = creep_ref[1] * (forces.normal_N / creep_ref[3]) ** (2.0 / 3.0)
-        jac = 1.0 + f22 / v * a1 * c_dyn
-        q_new = q_new - (q_new - forces.lateral_on_rail_N) / jac
-    return forces
+    (FE Green's functions and the implicit rail supports), compiled
+    (:func:`railbridge.solver.kernels.lateral_newton`); returns the wheelset forces of the
+    final evaluation. ``base`` = (y, ẏ) of the rail at the contact before ΔQ."""
+    y_base, yd_base = base  # (n, 2); series_y may be (n, 1): one support under both rails
+    wheel = np.column_stack([qw[:, 0], yaw_rel, qwd[:, 4], qwd[:, 3]])
+    normal, lateral, longitudinal, flange = lateral_newton(
+        constants,
+        delta,
+        np.ascontiguousarray(y_base),
+        np.ascontiguousarray(yd_base),
+        np.ascontiguousarray(c_dyn),
+        np.ascontiguousarray(np.broadcast_to(series_y, q_prev.shape), dtype=float),
+        q_prev,
+        wheel,
+        np.ascontiguousarray(cpd[:, :, 1]),
+        a1,
+        _LATERAL_ITERATIONS,
+    )
+    return WheelRailForces(normal, lateral, longitudinal, flange)
 
 
 def _wheel_kinematics(veh: ZhaiState, transfer: NDArray, n_cars: int):
@@ -278,7 +281,7 @@ class _Recorder:
             np.asarray(getattr(dofs, name))
             for name in ("carbody_z", "carbody_pitch", "carbody_y", "carbody_yaw")
         )
-        return cls(rec, observe, train, carbody)
+        return cls(rec, sp.csr_array(observe), train, carbody)
 
     def store(self, i: int, t: float, state: NewmarkState, p, q, qdd) -> None:
         """Row i: observed structure, wheel forces, carbody accelerations over both bogies
@@ -286,14 +289,17 @@ class _Recorder:
         rec, obs = self.rec, self.observe
         l_c = self.train.bogie_half_distances_m  # (n_cars,), each car's own
         rec["t"][i] = t
-        uva = obs @ np.column_stack([state.u, state.v, state.a])
-        rec["u"][i], rec["v"][i], rec["a"][i] = uva[:, 0], uva[:, 1], uva[:, 2]
+        observe_into(
+            obs.indptr, obs.indices, obs.data, state.u, state.v, state.a,
+            rec["u"][i], rec["v"][i], rec["a"][i],
+        )  # fmt: skip
         rec["p"][i] = p
         rec["q"][i] = q
         zc, pitch, yc, yaw = (qdd[d] for d in self.carbody)
         # above the front and the rear bogie centre, and at the carbody's centre of gravity
-        rec["cv"][i] = np.column_stack([zc - l_c * pitch, zc + l_c * pitch, zc])
-        rec["cl"][i] = np.column_stack([yc + l_c * yaw, yc - l_c * yaw, yc])
+        cv, cl = rec["cv"][i], rec["cl"][i]
+        cv[:, 0], cv[:, 1], cv[:, 2] = zc - l_c * pitch, zc + l_c * pitch, zc
+        cl[:, 0], cl[:, 1], cl[:, 2] = yc + l_c * yaw, yc - l_c * yaw, yc
 
     def history(self) -> FullHistory:
         r = self.rec
@@ -314,13 +320,14 @@ def simulate_full(
     v = train.speed_m_per_s
     dt = integrator.dt
     n = integrator.n_dofs
-    _, a1, _, _, a4, a5 = integrator.c
+    a1 = integrator.c[1]
     law = setup.law
     offsets = np.asarray(train.axle_offsets_m, dtype=float).reshape(n_ws)
     p0 = np.asarray(train.static_wheel_loads_N, dtype=float).reshape(n_ws, 2)
     g_hertz = law.hertz_constant_m_per_N23
     delta0 = g_hertz * p0 ** (2.0 / 3.0)
     creep_ref = reference_constants(law, float(p0.mean()))
+    constants = law_constants(law, creep_ref, v)  # for the compiled wheel forces
     transfer = contact_point_transfer(train)  # (2 sides, 3 xyz, 5 dofs)
 
     veh, z_static = _static_start(train, system, setup, p0)
@@ -355,8 +362,7 @@ def simulate_full(
         # 2. structure under the previous forces at the new positions
         u0 = integrator.solve(integrator.history_load(state) + rows.scatter(-p_prev, q_prev, n))
         w0, y0 = rows.gather(u0)
-        vel0 = a1 * (u0 - state.u) - a4 * state.v - a5 * state.a
-        _, yd0 = rows.gather(vel0)
+        yd0 = rows.lateral_velocity(u0, state, integrator.c)
         comp = geometry.compliance(rows)  # (n_ws, 4, 4), α² included
         # irregularity and wheel kinematics
         z_irr, y_irr, _, dy_irr = _irregularity_at(setup, x, x - x_start)
@@ -380,19 +386,7 @@ def simulate_full(
         yd_base = one_minus * vs_star + yd0 + v * dy_irr
         yaw_rel = qw[:, 4] - dy_irr.mean(axis=1)
         forces = _lateral_contact(
-            law,
-            creep_ref,
-            delta,
-            (y_base, yd_base),
-            c_dyn,
-            series_y,
-            q_prev,
-            qw,
-            qwd,
-            cpd,
-            yaw_rel,
-            a1,
-            v,
+            constants, delta, (y_base, yd_base), c_dyn, series_y, q_prev, qw, qwd, cpd, yaw_rel, a1
         )
         q_new = forces.lateral_on_rail_N
         p = forces.normal_N

@@ -14,8 +14,10 @@ from numpy.typing import NDArray
 
 __all__ = [
     "accumulate_columns",
+    "gather_newmark_velocity",
     "gather_rows",
     "locate_on_line",
+    "locate_rows",
     "scatter_rows",
 ]
 
@@ -111,3 +113,53 @@ def scatter_rows(dofs, vertical, lateral, vertical_N, lateral_N, n_dofs):
                 acc += vertical[i, s, k] * vertical_N[i, s] + lateral[i, s, k] * lateral_N[i, s]
             f[d] += acc
     return f
+
+
+@numba.njit(cache=True, nogil=True)
+def gather_newmark_velocity(u_new, u, v, a, a1, a4, a5, dofs, lateral):
+    """Lateral velocity (n, 2) of the contact points for the displacement ``u_new``: the
+    Newmark velocity a1 (u_new − u) − a4 v − a5 a formed only at the rows' DOFs (the same
+    operations as forming it for every DOF and gathering, at ~1/500 of the cost)."""
+    n, n_k = dofs.shape
+    y = np.zeros((n, 2))
+    for i in range(n):
+        for k in range(n_k):
+            d = dofs[i, k]
+            if d < 0:
+                continue
+            x = a1 * (u_new[d] - u[d]) - a4 * v[d] - a5 * a[d]
+            for s in range(2):
+                y[i, s] += lateral[i, s, k] * x
+    return y
+
+
+@numba.njit(cache=True, nogil=True)
+def locate_rows(x, weight, left, right):
+    """Contact rows of the points ``x`` on the left and the right lines, scaled by
+    ``weight`` (:func:`locate_on_line` line by line, a later line overwriting an earlier
+    one). ``left``/``right``: a side's lines packed as (node x, node DOFs (m, 5), line
+    starts (n_lines + 1), y_off, z_off, station0 (n_lines each)). Returns DOFs (n, 20),
+    vertical and lateral coefficients (n, 2, 20) and the left line's station (n,)."""
+    n = x.size
+    dofs = -np.ones((n, 20), dtype=np.int64)
+    vertical = np.zeros((n, 2, 20))
+    lateral = np.zeros((n, 2, 20))
+    station = -np.ones(n, dtype=np.int64)
+    spare = -np.ones(n, dtype=np.int64)
+    for side in range(2):
+        line_x, line_dofs, starts, y_off, z_off, station0 = left if side == 0 else right
+        d = np.ascontiguousarray(dofs[:, 10 * side : 10 * side + 10])
+        v = np.zeros((n, 10))
+        w = np.zeros((n, 10))
+        st = station if side == 0 else spare
+        for li in range(starts.size - 1):
+            a, b = starts[li], starts[li + 1]
+            locate_on_line(
+                x, line_x[a:b], line_dofs[a:b], y_off[li], z_off[li], station0[li], d, v, w, st
+            )
+        for k in range(n):
+            for j in range(10):
+                dofs[k, 10 * side + j] = d[k, j]
+                vertical[k, side, 10 * side + j] = v[k, j] * weight[k]
+                lateral[k, side, 10 * side + j] = w[k, j] * weight[k]
+    return dofs, vertical, lateral, station

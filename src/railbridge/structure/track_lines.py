@@ -35,8 +35,10 @@ from numpy.typing import NDArray
 from railbridge.fem import Dof
 from railbridge.structure.line_kernels import (
     accumulate_columns,
+    gather_newmark_velocity,
     gather_rows,
     locate_on_line,
+    locate_rows,
     scatter_rows,
 )
 from railbridge.structure.model import Structure
@@ -76,6 +78,14 @@ class ContactRows:
         """Vertical and lateral displacement (n, 2) of the contact points."""
         return gather_rows(u, self.dofs, self.vertical, self.lateral)
 
+    def lateral_velocity(self, u_new: NDArray, state, coefficients) -> NDArray:
+        """Lateral velocity (n, 2) of the contact points when the structure moves from
+        ``state`` (u, v, a) to ``u_new`` in one Newmark step (``coefficients``: a0…a5)."""
+        _, a1, _, _, a4, a5 = coefficients
+        return gather_newmark_velocity(
+            u_new, state.u, state.v, state.a, a1, a4, a5, self.dofs, self.lateral
+        )
+
     def scatter(self, vertical_N: NDArray, lateral_N: NDArray, n_dofs: int) -> NDArray:
         """Nodal load vector of forces (n, 2) on the structure at the contact points."""
         return scatter_rows(
@@ -105,6 +115,7 @@ class TrackGeometry:
         self.n_dofs = n_dofs
         self.on_rails = on_rails
         self.x_range = (min(li.x[0] for li in left), max(li.x[-1] for li in left))
+        self._packed = (_pack(left), _pack(right))  # for the compiled rows
         self.green: sp.csc_array | None = None
         self.blocks: NDArray | None = None
         self._integrator: EffectiveStiffness | None = None
@@ -126,6 +137,8 @@ class TrackGeometry:
     def rows(self, x_m: NDArray, weight: NDArray | None = None) -> ContactRows:
         """Contact rows of wheelsets at ``x_m``; ``weight`` (n,) scales them (FE blend α)."""
         x = np.asarray(x_m, dtype=float)
+        if weight is not None:  # the time loop's call: one compiled kernel
+            return ContactRows(*locate_rows(x, np.asarray(weight, dtype=float), *self._packed))
         dl, vl, ll, st = self._locate(self.left, x)
         dr, vr, lr, _ = self._locate(self.right, x)
         dofs = np.concatenate([dl, dr], axis=1)
@@ -239,6 +252,19 @@ class TrackGeometry:
             raise ValueError("a contact force acts on a DOF without a Green's function")
         g = self.green
         return accumulate_columns(g.indptr, g.indices, g.data, cols, w[keep], self.n_dofs)
+
+
+def _pack(lines: list[_Line]) -> tuple:
+    """One side's lines as flat arrays for :func:`line_kernels.locate_rows`."""
+    starts = np.concatenate([[0], np.cumsum([li.x.size for li in lines])]).astype(np.int64)
+    return (
+        np.ascontiguousarray(np.concatenate([li.x for li in lines]), dtype=float),
+        np.ascontiguousarray(np.concatenate([li.dofs for li in lines]), dtype=np.int64),
+        starts,
+        np.array([li.y_off for li in lines], dtype=float),
+        np.array([li.z_off for li in lines], dtype=float),
+        np.array([li.station0 for li in lines], dtype=np.int64),
+    )
 
 
 def _line(

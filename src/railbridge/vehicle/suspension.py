@@ -33,6 +33,7 @@ kinematics, since there β is the wheelset's spin perturbation.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -332,13 +333,17 @@ def bump_stop_stiffness(stop: BumpStop, deflection_m: np.ndarray) -> np.ndarray:
     return np.where(ax > d[0], slopes[segment], 0.0)
 
 
+@functools.lru_cache(maxsize=64)  # the time loop asks for the same law's knots every step
 def _law_knots(law: PiecewiseLinearDamperLaw) -> tuple[np.ndarray, np.ndarray]:
     velocities = np.concatenate(([0.0], law.knee_velocities_m_per_s))
     forces = np.concatenate(([0.0], law.knee_forces_N))
     # One more knot on the last segment so that the end slope is defined even with no knee.
     v_end = velocities[-1] + 1.0
     f_end = forces[-1] + law.damping_N_s_per_m[-1] * 1.0
-    return np.append(velocities, v_end), np.append(forces, f_end)
+    knots = np.append(velocities, v_end), np.append(forces, f_end)
+    for array in knots:
+        array.setflags(write=False)  # shared by every caller through the cache
+    return knots
 
 
 def damper_force(law: PiecewiseLinearDamperLaw, velocity_m_per_s: np.ndarray) -> np.ndarray:
