@@ -43,8 +43,8 @@ def main(label: str, path: str | None = None, changes: dict | None = None) -> No
         time_one(sc)
 
 
-def time_one(sc) -> None:
-    """Run ``sc`` once and print its figures."""
+def time_one(sc):
+    """Run ``sc`` once and print its figures; returns (wall time in s, the result)."""
     marks = {}
 
     def progress(step: int, total: int) -> None:
@@ -75,4 +75,6 @@ def time_one(sc) -> None:
     for name in sorted(str(v) for v in ds.data_vars if str(v).startswith("max_")):
         print(f"{name}: {float(ds[name]):.5g} {ds[name].attrs.get('units', '')}")
     for name in ("sperling_index_vertical", "sperling_index_lateral"):
-        print(f"{name}: {ds[name].values.round(3).tolist()}")
+        if name in ds:
+            print(f"{name}: {ds[name].values.round(3).tolist()}")
+    return wall, ds

@@ -19,6 +19,7 @@ __all__ = [
     "locate_on_line",
     "locate_rows",
     "scatter_rows",
+    "station_blocks",
 ]
 
 
@@ -163,3 +164,29 @@ def locate_rows(x, weight, left, right):
                 vertical[k, side, 10 * side + j] = v[k, j] * weight[k]
                 lateral[k, side, 10 * side + j] = w[k, j] * weight[k]
     return dofs, vertical, lateral, station
+
+
+@numba.njit(cache=True, nogil=True)
+def station_blocks(indptr, indices, data, col_of, dofs):
+    """G[d_i, d_j] of a CSC matrix of Green's columns (rows sorted within each column) for
+    the DOFs ``dofs`` (n_stations, m) of every station element: (n_stations, m, m), 0 where
+    a DOF is removed (−1), has no column, or the entry was dropped. A binary search in the
+    one column each entry needs, without a key array over all stored entries."""
+    n_st, m = dofs.shape
+    out = np.zeros((n_st, m, m))
+    for st in range(n_st):
+        for j in range(m):
+            dj = dofs[st, j]
+            if dj < 0 or col_of[dj] < 0:
+                continue
+            c = col_of[dj]
+            lo, hi = indptr[c], indptr[c + 1]
+            column = indices[lo:hi]
+            for i in range(m):
+                di = dofs[st, i]
+                if di < 0:
+                    continue
+                k = np.searchsorted(column, di)
+                if k < hi - lo and column[k] == di:
+                    out[st, i, j] = data[lo + k]
+    return out

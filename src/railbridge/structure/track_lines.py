@@ -40,6 +40,7 @@ from railbridge.structure.line_kernels import (
     locate_on_line,
     locate_rows,
     scatter_rows,
+    station_blocks,
 )
 from railbridge.structure.model import Structure
 from railbridge.track.builder import RAIL_HALF_GAUGE_M
@@ -185,22 +186,30 @@ class TrackGeometry:
             mag = np.abs(g)
             keep = mag > _GREEN_DROP * mag.max(axis=1, keepdims=True)
             col, row = np.nonzero(keep)  # by column, then by row: CSC order
-            rows.append(row)
+            rows.append(row.astype(np.int32))  # n < 2³¹: a third less memory to store and read
             data.append(g[col, row])
             counts.append(keep.sum(axis=1))
+            del g, mag, keep, col, row  # the next chunk's dense block takes their place
         col_of = -np.ones(n, dtype=np.int64)
         col_of[support] = np.arange(support.size)
         self._col_of = col_of
         colptr = np.concatenate([[0], np.cumsum(np.concatenate(counts))])
+        # joined one array at a time, each list freed at once: the peak stays near one copy
+        all_data = np.concatenate(data)
+        data.clear()
+        all_rows = np.concatenate(rows)
+        rows.clear()
+        index_type = np.int32 if colptr[-1] < 2**31 else np.int64
         self.green = sp.csc_array(
-            (np.concatenate(data), np.concatenate(rows), colptr), shape=(n, support.size)
+            (all_data, all_rows.astype(index_type, copy=False), colptr.astype(index_type)),
+            shape=(n, support.size),
         )
         self.blocks = self._station_blocks()
 
     def _station_blocks(self) -> NDArray:
         """G[i, j] for the 20 DOFs of every station element (0 for removed DOFs), symmetrised
         (K_eff⁻¹ is symmetric; the dropped tails make G so only to 1e-8)."""
-        g, n = self.green, self.n_dofs
+        g = self.green
         d = np.concatenate(
             [
                 np.concatenate(
@@ -209,15 +218,7 @@ class TrackGeometry:
                 for li_l, li_r in zip(self.left, self.right, strict=True)
             ]
         )  # (n_stations, 20), stations in line order as station0 numbers them
-        # a sorted key per stored entry (column-major, rows sorted): look every pair up at once
-        col_index = np.repeat(np.arange(g.shape[1]), np.diff(g.indptr))
-        keys = col_index * n + g.indices
-        ok = d >= 0
-        cols = np.where(ok, self._col_of[np.maximum(d, 0)], 0)
-        query = cols[:, None, :] * n + np.maximum(d, 0)[:, :, None]  # [station, i, j]
-        at = np.minimum(np.searchsorted(keys, query), keys.size - 1)
-        found = (keys[at] == query) & ok[:, :, None] & ok[:, None, :]
-        blocks = np.where(found, g.data[at], 0.0)
+        blocks = station_blocks(g.indptr, g.indices, g.data, self._col_of, d)
         return 0.5 * (blocks + blocks.transpose(0, 2, 1))
 
     def compliance(self, rows: ContactRows) -> NDArray:

@@ -90,8 +90,8 @@ MATRIX = [
         ("run", "{tmp}/s.toml", "-o", "{tmp}/r.nc"), 2, "would store 12.6 TiB; the limit is"),
     Row("crawl-speed", 6, "`speed_km_per_h = 1e-6`",
         {"s.toml": _toml("[train]\nspeed_km_per_h = 1e-6\n")},
-        ("run", "{tmp}/s.toml", "-o", "{tmp}/r.nc"), 2, "would store 18 PiB"),
-    Row("max-memory", 6, "`run --max-memory 100MB` (default case, ≈ 800 MiB)", {},
+        ("run", "{tmp}/s.toml", "-o", "{tmp}/r.nc"), 2, "would store 7.21 PiB"),
+    Row("max-memory", 6, "`run --max-memory 100MB` (default case, ≈ 760 MiB)", {},
         ("run", "--max-memory", "100MB", "-o", "{tmp}/r.nc"), 2, "the limit is 95.4 MiB"),
     Row("moving-force-coarse-dt", 7, "moving forces at Δt = 0.5 s",
         {"s.toml": _toml('[train]\nmodel = "moving_force"\n'

@@ -20,7 +20,11 @@ from railbridge.solver.kernels import (
     support_predict,
     support_update,
 )
-from railbridge.structure.line_kernels import gather_newmark_velocity, gather_rows
+from railbridge.structure.line_kernels import (
+    gather_newmark_velocity,
+    gather_rows,
+    station_blocks,
+)
 from railbridge.structure.model import build_structure
 from railbridge.structure.track_lines import track_geometry
 
@@ -167,3 +171,25 @@ def test_compiled_rows_equal_the_line_by_line_rows_times_the_weight(changes):
     np.testing.assert_array_equal(got.station, plain.station)
     np.testing.assert_array_equal(got.vertical, plain.vertical * weight[:, None, None])
     np.testing.assert_array_equal(got.lateral, plain.lateral * weight[:, None, None])
+
+
+def test_station_blocks_read_the_entries_of_the_dense_matrix():
+    """The Green's 20 × 20 station blocks, looked up column by column, are the entries of
+    the dense matrix: 0 for removed DOFs, DOFs without a column and dropped entries."""
+    n, n_cols = 80, 50
+    g = sp.csc_array(sp.random(n, n_cols, density=0.3, random_state=9, format="csc"))
+    g.sort_indices()
+    g = sp.csc_array((g.data, g.indices.astype(np.int32), g.indptr.astype(np.int32)), g.shape)
+    support = np.sort(RNG.choice(n, size=n_cols, replace=False))
+    col_of = -np.ones(n, dtype=np.int64)
+    col_of[support] = np.arange(n_cols)
+    dofs = RNG.integers(-1, n, size=(7, 20))
+    got = station_blocks(g.indptr, g.indices, g.data, col_of, dofs)
+    dense = g.toarray()
+    want = np.zeros_like(got)
+    for st, i, j in np.ndindex(*got.shape):
+        di, dj = dofs[st, i], dofs[st, j]
+        if di >= 0 and dj >= 0 and col_of[dj] >= 0:
+            want[st, i, j] = dense[di, col_of[dj]]
+    assert np.count_nonzero(want) > 100
+    np.testing.assert_array_equal(got, want)

@@ -129,7 +129,8 @@ def test_twelve_axle_train_from_a_file_matches_the_modal_superposition(tmp_path)
 def _short(vehicle, model="full"):
     return {
         "train": {"model": model, "vehicle": vehicle, "n_cars": 1, "speed_km_per_h": 600.0},
-        "run": {"lead_in_length_m": 0.0, "run_out_time_s": 0.0},
+        # moving forces on this 11 m span resolve its f3 (378 Hz) only with Δt ≤ 0.26 ms
+        "run": {"lead_in_length_m": 0.0, "run_out_time_s": 0.0, "time_step_s": 2e-4},
         "track": {"rail_element_length_m": 0.325, "fe_approach_length_m": 5.0},
         "bridge": {"girder_length_m": 12.0, "span_length_m": 11.0},
         "irregularity": {"spectrum": "german_low", "min_wavelength_m": 2.0},
