@@ -2,8 +2,9 @@
 
 Prints wall time, set-up before the first step, per-step cost and steps per second, the
 structural DOF count, peak memory and every ``max_*`` summary. Each benchmark script names its
-case (a scenario file or changes to the default); ``--time-step`` and ``--repeat N`` (N runs
-in one process, the first one pays numba's compilation if its cache is cold) are common.
+case (a scenario file or changes to the default); ``--time-step``, ``--structure full|reduced``
+and ``--repeat N`` (N runs in one process, the first one pays numba's compilation if its
+cache is cold) are common.
 Note the machine load when you report the figures (printed, and ``uptime``).
 """
 
@@ -19,13 +20,18 @@ from railbridge.params import load_scenario, scenario_from_dict, scenario_to_tom
 from railbridge.solver.run import run_scenario
 
 
-def case_scenario(path: str | None, changes: dict | None, time_step: float | None):
-    """The scenario of ``path`` (None: the built-in default) with nested ``changes``."""
+def case_scenario(
+    path: str | None, changes: dict | None, time_step: float | None, structure: str | None = None
+):
+    """The scenario of ``path`` (None: the built-in default) with nested ``changes``, and
+    the time step and structure model if given."""
     data = tomllib.loads(scenario_to_toml(load_scenario(path)))
     for table, values in (changes or {}).items():
         data.setdefault(table, {}).update(values)
     if time_step is not None:
         data["run"]["time_step_s"] = time_step
+    if structure is not None:
+        data["run"]["structure"] = structure
     return scenario_from_dict(data)
 
 
@@ -33,9 +39,10 @@ def main(label: str, path: str | None = None, changes: dict | None = None) -> No
     """Parse the common options and time the case ``repeat`` times."""
     parser = argparse.ArgumentParser(description=f"benchmark: {label}")
     parser.add_argument("--time-step", type=float, default=None)
+    parser.add_argument("--structure", choices=("full", "reduced"), default=None)
     parser.add_argument("--repeat", type=int, default=1)
     args = parser.parse_args()
-    sc = case_scenario(path, changes, args.time_step)
+    sc = case_scenario(path, changes, args.time_step, args.structure)
     print(f"case: {label}")
     for i in range(args.repeat):
         if args.repeat > 1:

@@ -20,11 +20,13 @@ from collections.abc import Callable
 from typing import Any
 
 import numpy as np
+import scipy.sparse as sp
 import xarray as xr
 
 from railbridge.indicators import verdict_attrs, without_not_produced
 from railbridge.irregularity.build import track_irregularity
 from railbridge.irregularity.samples import IrregularitySample
+from railbridge.modal.craig_bampton import craig_bampton
 from railbridge.params import scenario_from_dict
 from railbridge.params.scenario import Scenario
 from railbridge.results import assemble_result, validity_warnings
@@ -126,10 +128,15 @@ def run_scenario(
         structure = build_structure(scenario, setup.bearings)
     model, plan = setup.train_model, setup.plan
     train = model.build(scenario, setup.passage, structure)
-    integrator = StructuralNewmark(
-        structure.mass, structure.damping, structure.stiffness, scenario.run.time_step_s
-    )
     geometry = track_geometry(structure, scenario.track.rail)
+    matrices, observe, reduction = _structure_model(scenario, structure, geometry)
+    if reduction is not None:
+        geometry = geometry.on_coordinates(reduction.boundary, reduction.n_dofs)
+    integrator = StructuralNewmark(
+        *matrices,
+        scenario.run.time_step_s,
+        dense_blocks=reduction.dense_blocks if reduction is not None else (),
+    )
     geometry.use_integrator(integrator)
     if model.needs_compliance:
         geometry.ensure_green()
@@ -142,7 +149,7 @@ def run_scenario(
         scenario=scenario,
         integrator=integrator,
         geometry=geometry,
-        observe=structure.observation_rows,
+        observe=observe,
         fe_range_m=structure.full.wheel_range_m,
         leading_axle_start_m=plan.leading_axle_start_m,
         n_steps=plan.n_steps,
@@ -158,7 +165,30 @@ def run_scenario(
     result.attrs.update(verdict_attrs(result, setup.track_builder.BALLASTED, not_produced))
     # where the run leaves the model's validity, said in the result and by the command line
     result.attrs["validity_warnings"] = "\n".join(validity_warnings(result))
+    result.attrs["structure_model"] = (
+        reduction.describe() if reduction is not None else "full: every DOF of the structure"
+    )
     return result
+
+
+def _structure_model(scenario: Scenario, structure: Structure, geometry):
+    """The matrices the run integrates, its observation rows and the reduction (None for
+    ``[run] structure = "full"``): with ``"reduced"`` the rails (every DOF a contact line
+    touches) stay, the rest goes into Craig–Bampton modes up to
+    ``run.reduced_cutoff_frequency_Hz`` plus the bearing dampers' shapes
+    (:func:`railbridge.modal.craig_bampton.craig_bampton`)."""
+    full = (structure.mass, structure.damping, structure.stiffness)
+    if scenario.run.structure == "full":
+        return full, structure.observation_rows, None
+    reduction = craig_bampton(
+        *full,
+        boundary=geometry.contact_dofs(),
+        cutoff_Hz=scenario.run.reduced_cutoff_frequency_Hz,
+        damper_rows=structure.bearing_relative,
+    )
+    observe = sp.csr_array(structure.observation_rows @ reduction.transformation)
+    matrices = (reduction.mass, reduction.damping, reduction.stiffness)
+    return matrices, observe, reduction
 
 
 def _with_passage_times(ds: xr.Dataset, structure: Structure, passage: Passage) -> xr.Dataset:

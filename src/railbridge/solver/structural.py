@@ -48,6 +48,11 @@ class StructuralNewmark:
     method
         Factorisation of K_eff (:func:`railbridge.fem.factor.factor_spd`): ``"auto"``
         (CHOLMOD), ``"cholmod"``, ``"banded"`` or ``"superlu"``.
+    dense_blocks
+        Index sets whose blocks of M and C are (nearly) full — a reduced structure's modal
+        and interface coordinates (:mod:`railbridge.modal.craig_bampton`): their history
+        product is done by dense BLAS, the rest by the sparse kernel. The same matrices,
+        the same product to round-off.
     """
 
     def __init__(
@@ -60,6 +65,7 @@ class StructuralNewmark:
         beta: float = 0.25,
         gamma: float = 0.5,
         method: str = "auto",
+        dense_blocks: tuple[NDArray, ...] = (),
     ) -> None:
         if time_step_s <= 0.0:
             raise ValueError(f"time_step_s = {time_step_s}; allowed: > 0")
@@ -69,9 +75,17 @@ class StructuralNewmark:
         self.mass = sp.csr_array(mass)
         self.damping = sp.csr_array(damping)
         self.stiffness = sp.csr_array(stiffness)
-        # M and C are symmetric: the history product reads their upper triangles only
-        self._mass_upper = sp.csr_array(sp.triu(self.mass, format="csr"))
-        self._damping_upper = sp.csr_array(sp.triu(self.damping, format="csr"))
+        # M and C are symmetric: the history product reads their upper triangles only, and
+        # the dense blocks (if any) by BLAS
+        sparse_m, sparse_c = self.mass, self.damping
+        self._dense = []
+        for index in dense_blocks:
+            index = np.asarray(index, dtype=np.int64)
+            w_m = self.mass[index][:, index].toarray()
+            self._dense.append((index, w_m, self.damping[index][:, index].toarray()))
+            sparse_m, sparse_c = _without_block(sparse_m, index), _without_block(sparse_c, index)
+        self._mass_upper = sp.csr_array(sp.triu(sparse_m, format="csr"))
+        self._damping_upper = sp.csr_array(sp.triu(sparse_c, format="csr"))
         self.c = (
             1.0 / (beta * dt**2),  # a0
             gamma / (beta * dt),  # a1
@@ -102,7 +116,7 @@ class StructuralNewmark:
         """The part of the step's right-hand side carried by the current state,
         M (a0 u + a2 v + a3 a) + C (a1 u + a4 v + a5 a)."""
         m, c = self._mass_upper, self._damping_upper
-        return newmark_history(
+        out = newmark_history(
             m.indptr,
             m.indices,
             m.data,
@@ -114,6 +128,12 @@ class StructuralNewmark:
             state.a,
             self.c,
         )
+        if self._dense:
+            a0, a1, a2, a3, a4, a5 = self.c
+            for index, w_m, w_c in self._dense:
+                u, v, a = state.u[index], state.v[index], state.a[index]
+                out[index] += w_m @ (a0 * u + a2 * v + a3 * a) + w_c @ (a1 * u + a4 * v + a5 * a)
+        return out
 
     def finish(self, state: NewmarkState, u_new: NDArray) -> NewmarkState:
         """Velocity and acceleration that go with the new displacement (subnormals flushed
@@ -130,6 +150,15 @@ class StructuralNewmark:
         """a₀ from the equation of motion, M a = f − C v − K u (one extra factorisation)."""
         rhs = load - self.damping @ v - self.stiffness @ u
         return spla.spsolve(self.mass.tocsc(), rhs)
+
+
+def _without_block(a: sp.csr_array, index: NDArray) -> sp.csr_array:
+    """``a`` with the entries of its (index × index) block removed."""
+    inside = np.zeros(a.shape[0], dtype=bool)
+    inside[index] = True
+    coo = sp.coo_array(a)
+    keep = ~(inside[coo.row] & inside[coo.col])
+    return sp.csr_array((coo.data[keep], (coo.row[keep], coo.col[keep])), shape=a.shape)
 
 
 def observation_rows(observe: ArrayLike | sp.sparray, n_dofs: int) -> sp.csr_array:

@@ -121,6 +121,28 @@ class TrackGeometry:
         self.blocks: NDArray | None = None
         self._integrator: EffectiveStiffness | None = None
 
+    def contact_dofs(self) -> NDArray:
+        """Every DOF a contact row can touch (sorted): the rails', or the girder lines'."""
+        return np.unique(np.concatenate([li.dofs[li.dofs >= 0] for li in self.left + self.right]))
+
+    def on_coordinates(self, kept_dofs: NDArray, n_coordinates: int) -> TrackGeometry:
+        """The same lines over reduced coordinates whose first ``kept_dofs.size`` entries are
+        the DOFs ``kept_dofs`` (:mod:`railbridge.modal.craig_bampton`); every DOF a line
+        touches must be among them."""
+        index = -np.ones(self.n_dofs, dtype=np.int64)
+        index[np.asarray(kept_dofs, dtype=np.int64)] = np.arange(len(kept_dofs))
+
+        def moved(lines: list[_Line]) -> list[_Line]:
+            out = []
+            for li in lines:
+                dofs = np.where(li.dofs >= 0, index[np.maximum(li.dofs, 0)], -1)
+                if np.any(dofs[li.dofs >= 0] < 0):
+                    raise ValueError("a contact line touches a DOF that is not kept")
+                out.append(_Line(li.x, dofs, li.y_off, li.z_off, li.station0))
+            return out
+
+        return TrackGeometry(moved(self.left), moved(self.right), n_coordinates, self.on_rails)
+
     # ------------------------------------------------------------------ rows
     def _locate(self, lines: list[_Line], x: NDArray):
         """Row coefficients of the points ``x`` on these lines (−1 / 0 off the lines)."""
