@@ -55,6 +55,8 @@ class _Cholmod:
     def solve(self, b: NDArray) -> NDArray:
         b = np.ascontiguousarray(b, dtype=float)
         x = np.empty_like(b)
+        if b.size == 0:  # no right-hand side: the wheel would crash on it
+            return x
         self._solver.solve(b, x)
         return x
 

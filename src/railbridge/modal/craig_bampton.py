@@ -43,6 +43,7 @@ __all__ = ["ReducedStructure", "craig_bampton"]
 _FIRST_MODE_COUNT = 160  # modes asked of the first eigen-solve of a component
 _GROWTH = 1.6  # more modes asked while the cut-off is not yet passed
 _RITZ_RANK_TOL = 1e-10  # damper shapes below this share of the largest are dependent
+_START_SEED = 20221128  # of the start vector of the eigen-solver (reproducible bases)
 
 
 @dataclass(frozen=True)
@@ -94,7 +95,9 @@ def _modes_below(k_ii: sp.csc_array, m_ii: sp.csc_array, cutoff_Hz: float):
     factor = factor_spd(k_ii)  # shift-invert at 0 by the Cholesky factor, not SuperLU
     inverse = spla.LinearOperator((n, n), matvec=factor.solve, dtype=float)
     while True:
-        w2, phi = spla.eigsh(k_ii, k=k, M=m_ii, sigma=0.0, which="LM", OPinv=inverse)
+        w2, phi = spla.eigsh(
+            k_ii, k=k, M=m_ii, sigma=0.0, which="LM", OPinv=inverse, v0=_start_vector(n)
+        )
         f = np.sqrt(np.abs(w2)) / (2.0 * np.pi)
         if f.max() > cutoff_Hz or k >= n - 2:
             order = np.argsort(f)
@@ -116,6 +119,13 @@ def _groups(k_ii: sp.csc_array, tie: sp.csc_array) -> NDArray:
     )
     _, joined = connected_components(sp.csr_array(inc @ inc.T), directed=False)
     return joined[label]
+
+
+def _start_vector(n: int) -> NDArray:
+    """ARPACK's starting vector, fixed: its default is random, and the basis (so the run's
+    last digits) would change from run to run. Random entries, not ones: a start orthogonal
+    to the antisymmetric modes of a symmetric structure would never find them."""
+    return np.random.default_rng(_START_SEED).standard_normal(n)
 
 
 def _with_damper_shapes(phi: NDArray, shapes: NDArray, m_ii: sp.csc_array) -> NDArray:
@@ -157,6 +167,8 @@ def craig_bampton(
     n = m_all.shape[0]
     boundary = np.asarray(boundary, dtype=np.int64)
     interior = np.setdiff1d(np.arange(n), boundary)
+    if interior.size == 0:  # nothing to reduce (wheels on every DOF's line)
+        return _kept_as_is(m_all, c_all, k_all, boundary, cutoff_Hz)
     k_ii = sp.csc_array(k_all[interior][:, interior])
     m_ii = sp.csc_array(m_all[interior][:, interior])
     tie = abs(k_all[interior][:, boundary]) + abs(c_all[interior][:, boundary])
@@ -164,9 +176,10 @@ def craig_bampton(
     interface = np.flatnonzero(np.diff(tie.indptr) > 0)  # positions in ``boundary``
     factor = factor_spd(k_ii)
     psi = -factor.solve(k_all[interior][:, boundary[interface]].toarray())
+    has_dampers = damper_rows is not None and damper_rows.shape[0] > 0
     shapes = (
         factor.solve(sp.csr_array(damper_rows)[:, interior].toarray().T)
-        if damper_rows is not None
+        if has_dampers
         else np.zeros((interior.size, 0))
     )
     label = _groups(k_ii, tie[:, interface])
@@ -202,6 +215,14 @@ def craig_bampton(
         cutoff_Hz=float(cutoff_Hz),
         dense_blocks=tuple(q for _, _, q in comps),
     )
+
+
+def _kept_as_is(m_all, c_all, k_all, boundary, cutoff_Hz) -> ReducedStructure:
+    """Every DOF is a boundary DOF: T only orders them."""
+    n = boundary.size
+    t = sp.csr_array((np.ones(n), (boundary, np.arange(n))), shape=(n, n))
+    m, c, k = (sp.csr_array(t.T @ (a @ t)) for a in (m_all, c_all, k_all))
+    return ReducedStructure(t, boundary, m, c, k, np.zeros(0), 0, 0, float(cutoff_Hz))
 
 
 def _transformation(n, boundary, interior, comps, n_q) -> sp.csr_array:
