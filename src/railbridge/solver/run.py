@@ -23,6 +23,7 @@ import numpy as np
 import scipy.sparse as sp
 import xarray as xr
 
+from railbridge.fem.parts import NodeKind
 from railbridge.indicators import verdict_attrs, without_not_produced
 from railbridge.irregularity.build import track_irregularity
 from railbridge.irregularity.samples import IrregularitySample
@@ -180,9 +181,12 @@ def _structure_model(scenario: Scenario, structure: Structure, geometry):
     full = (structure.mass, structure.damping, structure.stiffness)
     if scenario.run.structure == "full":
         return full, structure.observation_rows, None
+    # the ballasted track's sleepers and ballast blocks stay FE beside the rails: each block
+    # on its pads is a local mode near 80–200 Hz, hundreds of them below any useful cut-off
+    track_bodies = [structure.group_dofs(kind) for kind in (NodeKind.SLEEPER, NodeKind.BALLAST)]
     reduction = craig_bampton(
         *full,
-        boundary=geometry.contact_dofs(),
+        boundary=np.unique(np.concatenate([geometry.contact_dofs(), *track_bodies])),
         cutoff_Hz=scenario.run.reduced_cutoff_frequency_Hz,
         damper_rows=structure.bearing_relative,
     )
