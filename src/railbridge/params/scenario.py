@@ -93,8 +93,9 @@ class RunConfig(_Record):
     output_interval_s: PositiveFloat
     # "en1990": the deck acceleration up to max(30 Hz, 1.5 f1, f3); "none": raw (to compare)
     deck_acceleration_filter: Literal["en1990", "none"]
-    # "full": every DOF of the structure; "reduced": rails kept, the rest in Craig–Bampton modes
-    structure: Literal["full", "reduced"]
+    # "full": every DOF of the structure; "reduced": rails kept, the rest in Craig–Bampton
+    # modes; "auto": reduced up to solver.run.AUTO_REDUCED_MAX_SPANS spans, full above
+    structure: Literal["auto", "full", "reduced"]
     reduced_cutoff_frequency_Hz: PositiveFloat
 
     @model_validator(mode="after")

@@ -40,7 +40,13 @@ from railbridge.structure.model import Structure, build_structure
 from railbridge.structure.track_lines import track_geometry
 from railbridge.vehicle.definitions import vehicle_definition
 
-__all__ = ["run_scenario", "with_vehicle"]
+__all__ = ["AUTO_REDUCED_MAX_SPANS", "run_scenario", "with_vehicle"]
+
+#: ``[run] structure = "auto"`` reduces up to this many spans. The continuous slab ties all
+#: spans into one interior, whose modes and rail-seat constraint modes form one dense block
+#: growing with the square of the length: 3 spans run 10 % faster reduced, 10 spans took
+#: over 10 min to reduce where the full structure needs 7 min in all (docs/solver.md).
+AUTO_REDUCED_MAX_SPANS = 3
 
 _PROGRESS_EVERY = 500
 
@@ -179,7 +185,10 @@ def _structure_model(scenario: Scenario, structure: Structure, geometry):
     ``run.reduced_cutoff_frequency_Hz`` plus the bearing dampers' shapes
     (:func:`railbridge.modal.craig_bampton.craig_bampton`)."""
     full = (structure.mass, structure.damping, structure.stiffness)
-    if scenario.run.structure == "full":
+    choice = scenario.run.structure
+    if choice == "auto":
+        choice = "reduced" if scenario.bridge.n_spans <= AUTO_REDUCED_MAX_SPANS else "full"
+    if choice == "full":
         return full, structure.observation_rows, None
     # the ballasted track's sleepers and ballast blocks stay FE beside the rails: each block
     # on its pads is a local mode near 80–200 Hz, hundreds of them below any useful cut-off

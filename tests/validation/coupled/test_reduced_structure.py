@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from railbridge.params import scenario_from_dict
-from railbridge.solver.run import run_scenario
+from railbridge.solver.run import AUTO_REDUCED_MAX_SPANS, run_scenario
 
 TTB2D_CASE = (
     Path(__file__).resolve().parents[4] / "shared/reference/cases/ttb2d_default_smooth.toml"
@@ -78,3 +78,21 @@ def test_reduced_structure_gives_the_full_answers(name):
         # within 1 % of the history's peak (the issue's bar; seen ≤ 2.4e-4 of it)
         floor = ROUND_OFF[full[key].attrs.get("units", "1")]
         np.testing.assert_allclose(got, want, rtol=0, atol=1e-2 * peak + floor, err_msg=key)
+
+
+@pytest.mark.parametrize(("n_spans", "model"), [(1, "Craig-Bampton"), (4, "full")])
+def test_auto_reduces_up_to_three_spans(n_spans, model):
+    """``structure = "auto"`` (the default) reduces a bridge of up to
+    AUTO_REDUCED_MAX_SPANS spans and keeps a longer one full (moving forces: cheap)."""
+    sc = scenario_from_dict(
+        {
+            "bridge": {"n_spans": n_spans},
+            "track": {"model": "none"},
+            "irregularity": {"spectrum": "none"},
+            "train": {"model": "moving_force", "vehicle": "hslm_a1"},
+            "run": {"run_out_time_s": 0.0, "lead_in_length_m": 0.0},
+        }
+    )
+    assert sc.run.structure == "auto"
+    assert AUTO_REDUCED_MAX_SPANS == 3
+    assert run_scenario(sc).attrs["structure_model"].startswith(model)
