@@ -39,7 +39,8 @@ def side_by_side(label: str, changes: dict | None = None, moving_force: bool = F
     args = parser.parse_args()
     sc = case_scenario(str(CASE), changes, args.time_step, args.structure)
     folder = ttb2d_folder()
-    print(f"case: {label}, time step {sc.run.time_step_s:g} s, structure {sc.run.structure}")
+    structure = getattr(sc.run, "structure", "full")  # code before issue 27 has no choice
+    print(f"case: {label}, time step {sc.run.time_step_s:g} s, structure {structure}")
     pairs = []
     for i in range(args.repeat + 1):
         print(f"-- {'warm-up' if i == 0 else f'pair {i} of {args.repeat}'}")
