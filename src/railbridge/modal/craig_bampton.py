@@ -22,7 +22,12 @@ Tᵀ C T and Tᵀ K T (the damping projected in full, bearing dampers included).
 sparse: the rail–rail blocks are the rails' own, and the dense part couples only the
 interface DOFs and the modal coordinates. The interior's eigen-analysis is done per connected
 component (one per span when the spans share nothing but rails), so that modes of identical
-spans do not mix and the dense blocks stay one per component.
+spans do not mix and the dense blocks stay one per component. A continuous slab ties all
+spans into one component, whose dense block grows with the square of the length: the run
+therefore reduces short bridges only (``[run] structure = "auto"``,
+:data:`railbridge.solver.run.AUTO_REDUCED_MAX_SPANS`). What stays FE besides the rails is
+the caller's choice: the run keeps a ballasted track's sleepers and ballast blocks too,
+whose many local modes near 80–200 Hz would fill the basis.
 """
 
 from __future__ import annotations
