@@ -37,7 +37,6 @@ from railbridge.structure.line_kernels import (
     accumulate_columns,
     gather_newmark_velocity,
     gather_rows,
-    locate_on_line,
     locate_rows,
     scatter_rows,
     station_blocks,
@@ -144,36 +143,12 @@ class TrackGeometry:
         return TrackGeometry(moved(self.left), moved(self.right), n_coordinates, self.on_rails)
 
     # ------------------------------------------------------------------ rows
-    def _locate(self, lines: list[_Line], x: NDArray):
-        """Row coefficients of the points ``x`` on these lines (−1 / 0 off the lines)."""
-        n = x.size
-        dofs = -np.ones((n, 10), dtype=np.int64)
-        vert = np.zeros((n, 10))
-        lat = np.zeros((n, 10))
-        station = -np.ones(n, dtype=np.int64)
-        for li in lines:
-            locate_on_line(
-                x, li.x, li.dofs, li.y_off, li.z_off, li.station0, dofs, vert, lat, station
-            )
-        return dofs, vert, lat, station
-
     def rows(self, x_m: NDArray, weight: NDArray | None = None) -> ContactRows:
-        """Contact rows of wheelsets at ``x_m``; ``weight`` (n,) scales them (FE blend α)."""
-        x = np.asarray(x_m, dtype=float)
-        if weight is not None:  # the time loop's call: one compiled kernel
-            return ContactRows(*locate_rows(x, np.asarray(weight, dtype=float), *self._packed))
-        dl, vl, ll, st = self._locate(self.left, x)
-        dr, vr, lr, _ = self._locate(self.right, x)
-        dofs = np.concatenate([dl, dr], axis=1)
-        n = x.size
-        vertical = np.zeros((n, 2, 20))
-        lateral = np.zeros((n, 2, 20))
-        vertical[:, 0, :10], vertical[:, 1, 10:] = vl, vr
-        lateral[:, 0, :10], lateral[:, 1, 10:] = ll, lr
-        if weight is not None:
-            vertical *= weight[:, None, None]
-            lateral *= weight[:, None, None]
-        return ContactRows(dofs, vertical, lateral, st)
+        """Contact rows of wheelsets at ``x_m``; ``weight`` (n,) scales them (FE blend α),
+        one compiled kernel over both sides' lines (:func:`line_kernels.locate_rows`)."""
+        x = np.ascontiguousarray(x_m, dtype=float)
+        w = np.ones(x.size) if weight is None else np.asarray(weight, dtype=float)
+        return ContactRows(*locate_rows(x, w, *self._packed))
 
     # ------------------------------------------------------------------ Green's functions
     def use_integrator(self, integrator: EffectiveStiffness) -> None:

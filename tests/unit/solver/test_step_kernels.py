@@ -23,6 +23,7 @@ from railbridge.solver.kernels import (
 from railbridge.structure.line_kernels import (
     gather_newmark_velocity,
     gather_rows,
+    locate_on_line,
     station_blocks,
 )
 from railbridge.structure.model import build_structure
@@ -158,19 +159,32 @@ def test_observe_into_equals_scipys_product():
     ids=["rails", "two-span girder lines"],
 )
 def test_compiled_rows_equal_the_line_by_line_rows_times_the_weight(changes):
-    """TrackGeometry.rows with a weight (the time loop's call, one kernel over both sides'
-    packed lines) equals the line-by-line rows scaled by the weight in NumPy."""
+    """TrackGeometry.rows (one kernel over both sides' packed lines) equals placing the
+    points line by line with ``locate_on_line``, side by side, scaled by the weight."""
     geometry = track_geometry(build_structure(scenario_from_dict(changes)))
     lo, hi = geometry.x_range
     x = np.concatenate([np.linspace(lo - 3.0, hi + 3.0, 57), [lo, hi]])
     weight = RNG.random(x.size)
+    n = x.size
+    dofs = -np.ones((n, 20), dtype=np.int64)
+    vertical, lateral = np.zeros((n, 2, 20)), np.zeros((n, 2, 20))
+    station = -np.ones(n, dtype=np.int64)
+    for side, lines in enumerate((geometry.left, geometry.right)):
+        d, v, w = -np.ones((n, 10), dtype=np.int64), np.zeros((n, 10)), np.zeros((n, 10))
+        st = station if side == 0 else -np.ones(n, dtype=np.int64)
+        for li in lines:
+            locate_on_line(x, li.x, li.dofs, li.y_off, li.z_off, li.station0, d, v, w, st)
+        dofs[:, 10 * side : 10 * side + 10] = d
+        vertical[:, side, 10 * side : 10 * side + 10] = v * weight[:, None]
+        lateral[:, side, 10 * side : 10 * side + 10] = w * weight[:, None]
     got = geometry.rows(x, weight=weight)
-    plain = geometry.rows(x)
-    assert (plain.station >= 0).sum() > 40  # most points on a line, some off
-    np.testing.assert_array_equal(got.dofs, plain.dofs)
-    np.testing.assert_array_equal(got.station, plain.station)
-    np.testing.assert_array_equal(got.vertical, plain.vertical * weight[:, None, None])
-    np.testing.assert_array_equal(got.lateral, plain.lateral * weight[:, None, None])
+    assert (station >= 0).sum() > 40  # most points on a line, some off
+    np.testing.assert_array_equal(got.dofs, dofs)
+    np.testing.assert_array_equal(got.station, station)
+    np.testing.assert_array_equal(got.vertical, vertical)
+    np.testing.assert_array_equal(got.lateral, lateral)
+    plain = geometry.rows(x)  # no weight: the weight 1
+    np.testing.assert_array_equal(plain.vertical * weight[:, None, None], vertical)
 
 
 def test_station_blocks_read_the_entries_of_the_dense_matrix():
