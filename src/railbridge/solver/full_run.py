@@ -362,7 +362,7 @@ def simulate_full(
         # 2. structure under the previous forces at the new positions
         u0 = integrator.solve(integrator.history_load(state) + rows.scatter(-p_prev, q_prev, n))
         w0, y0 = rows.gather(u0)
-        yd0 = rows.lateral_velocity(u0, state, integrator.c)
+        _, yd0 = rows.newmark_velocity(u0, state, integrator.c)
         comp = geometry.compliance(rows)  # (n_ws, 4, 4), α² included
         # irregularity and wheel kinematics
         z_irr, y_irr, _, dy_irr = _irregularity_at(setup, x, x - x_start)

@@ -77,7 +77,7 @@ def simulate_simple(
         p_static = np.broadcast_to(np.asarray(axle_loads_N, float), (n_ax,))
     dt = integrator.dt
     n = integrator.n_dofs
-    _, a1, _, _, a4, a5 = integrator.c
+    a1 = integrator.c[1]
     state = NewmarkState(np.zeros(n), np.zeros(n), np.zeros(n))
     veh = ZhaiState(np.zeros(n_ax), np.zeros(n_ax), np.zeros(n_ax))  # from static equilibrium
     p_prev = p_static.copy()
@@ -103,8 +103,7 @@ def simulate_simple(
         # previous forces at the new positions; the load on the structure is downward
         u0 = integrator.solve(history + rows.scatter(-half * p_prev[:, None], zeros, n))
         w_sides, _ = rows.gather(u0)
-        vel = a1 * (u0 - state.u) - a4 * state.v - a5 * state.a
-        wd_sides, _ = rows.gather(vel)
+        wd_sides, _ = rows.newmark_velocity(u0, state, integrator.c)
         w0, wd0 = w_sides.mean(axis=1), wd_sides.mean(axis=1)
         if sprung:
             veh = zhai_predict(veh, dt)

@@ -117,11 +117,13 @@ def scatter_rows(dofs, vertical, lateral, vertical_N, lateral_N, n_dofs):
 
 
 @numba.njit(cache=True, nogil=True)
-def gather_newmark_velocity(u_new, u, v, a, a1, a4, a5, dofs, lateral):
-    """Lateral velocity (n, 2) of the contact points for the displacement ``u_new``: the
-    Newmark velocity a1 (u_new − u) − a4 v − a5 a formed only at the rows' DOFs (the same
-    operations as forming it for every DOF and gathering, at ~1/500 of the cost)."""
+def gather_newmark_velocity(u_new, u, v, a, a1, a4, a5, dofs, vertical, lateral):
+    """Vertical and lateral velocity (n, 2) of the contact points for the displacement
+    ``u_new``: the Newmark velocity a1 (u_new − u) − a4 v − a5 a formed only at the rows'
+    DOFs (the same operations as forming it for every DOF and :func:`gather_rows`, at
+    ~1/500 of the cost)."""
     n, n_k = dofs.shape
+    w = np.zeros((n, 2))
     y = np.zeros((n, 2))
     for i in range(n):
         for k in range(n_k):
@@ -130,8 +132,9 @@ def gather_newmark_velocity(u_new, u, v, a, a1, a4, a5, dofs, lateral):
                 continue
             x = a1 * (u_new[d] - u[d]) - a4 * v[d] - a5 * a[d]
             for s in range(2):
+                w[i, s] += vertical[i, s, k] * x
                 y[i, s] += lateral[i, s, k] * x
-    return y
+    return w, y
 
 
 @numba.njit(cache=True, nogil=True)

@@ -78,12 +78,12 @@ class ContactRows:
         """Vertical and lateral displacement (n, 2) of the contact points."""
         return gather_rows(u, self.dofs, self.vertical, self.lateral)
 
-    def lateral_velocity(self, u_new: NDArray, state, coefficients) -> NDArray:
-        """Lateral velocity (n, 2) of the contact points when the structure moves from
-        ``state`` (u, v, a) to ``u_new`` in one Newmark step (``coefficients``: a0…a5)."""
+    def newmark_velocity(self, u_new: NDArray, state, coefficients) -> tuple[NDArray, NDArray]:
+        """Vertical and lateral velocity (n, 2) of the contact points when the structure
+        moves from ``state`` (u, v, a) to ``u_new`` in one Newmark step (a0…a5)."""
         _, a1, _, _, a4, a5 = coefficients
         return gather_newmark_velocity(
-            u_new, state.u, state.v, state.a, a1, a4, a5, self.dofs, self.lateral
+            u_new, state.u, state.v, state.a, a1, a4, a5, self.dofs, self.vertical, self.lateral
         )
 
     def scatter(self, vertical_N: NDArray, lateral_N: NDArray, n_dofs: int) -> NDArray:

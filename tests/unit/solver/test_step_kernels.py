@@ -138,9 +138,10 @@ def test_newmark_velocity_at_the_rows_equals_gathering_the_full_velocity():
     dofs = RNG.integers(-1, n, size=(N_WS, 20))
     vertical, lateral = RNG.standard_normal((2, N_WS, 2, 20))
     _, a1, _, _, a4, a5 = COEFFICIENTS
-    _, expected = gather_rows(a1 * (u_new - u) - a4 * v - a5 * a, dofs, vertical, lateral)
-    got = gather_newmark_velocity(u_new, u, v, a, a1, a4, a5, dofs, lateral)
-    np.testing.assert_array_equal(got, expected)
+    expected = gather_rows(a1 * (u_new - u) - a4 * v - a5 * a, dofs, vertical, lateral)
+    got = gather_newmark_velocity(u_new, u, v, a, a1, a4, a5, dofs, vertical, lateral)
+    for have, want in zip(got, expected, strict=True):  # vertical, then lateral
+        np.testing.assert_array_equal(have, want)
 
 
 def test_observe_into_equals_scipys_product():
