@@ -21,13 +21,12 @@ u = T q with q = [u_b, η] and T = [[I, 0], [Ψ, Φ]]; the reduced matrices are 
 Tᵀ C T and Tᵀ K T (the damping projected in full, bearing dampers included). They stay
 sparse: the rail–rail blocks are the rails' own, and the dense part couples only the
 interface DOFs and the modal coordinates. The interior's eigen-analysis is done per connected
-component (one per span when the spans share nothing but rails), so that modes of identical
-spans do not mix and the dense blocks stay one per component. A continuous slab ties all
-spans into one component, whose dense block grows with the square of the length: the run
-therefore reduces short bridges only (``[run] structure = "auto"``,
-:data:`railbridge.solver.run.AUTO_REDUCED_MAX_SPANS`). What stays FE besides the rails is
-the caller's choice: the run keeps a ballasted track's sleepers and ballast blocks too,
-whose many local modes near 80–200 Hz would fill the basis.
+component (one per span when the spans share nothing but kept DOFs: the run keeps every rail
+DOF and the piers, which each carry two spans' bearings), so that modes of identical spans
+do not mix and each span has its own dense block; a boundary DOF tied to two components (a
+pier top) stays in the sparse part. What stays FE besides the rails and piers is the
+caller's choice: the run keeps a ballasted track's sleepers and ballast blocks too, whose
+many local modes near 80–200 Hz would fill the basis.
 """
 
 from __future__ import annotations
@@ -59,7 +58,9 @@ class ReducedStructure:
     each of the first ``boundary.size`` coordinates; ``mass``, ``damping``, ``stiffness``
     the reduced sparse matrices; ``mode_frequencies_Hz`` the fixed-interface modes kept;
     ``n_damper_shapes`` the Ritz vectors added; ``n_interface`` the boundary DOFs tied to
-    the interior.
+    the interior. ``groups`` holds each interior group's coordinates (the interface DOFs it
+    is tied to, then its modal ones); ``dense_blocks`` the part of each that no other group
+    shares, whose M and C blocks are full.
     """
 
     transformation: sp.csr_array
@@ -71,7 +72,8 @@ class ReducedStructure:
     n_damper_shapes: int
     n_interface: int
     cutoff_Hz: float
-    dense_blocks: tuple[NDArray, ...] = ()  # per interior component: its coordinates
+    dense_blocks: tuple[NDArray, ...] = ()  # per group: the coordinates only it holds
+    groups: tuple[NDArray, ...] = ()  # per group: its coordinates (interface and modal)
 
     @property
     def n_dofs(self) -> int:
@@ -80,16 +82,17 @@ class ReducedStructure:
     def describe(self) -> str:
         """One line for the result's attributes."""
         return (
-            f"Craig-Bampton: {self.boundary.size} rail DOFs kept, {self.n_interface} tied to "
+            f"Craig-Bampton: {self.boundary.size} DOFs kept FE, {self.n_interface} tied to "
             f"the rest by constraint modes, {self.mode_frequencies_Hz.size} fixed-interface "
             f"modes up to {self.cutoff_Hz:g} Hz and {self.n_damper_shapes} bearing-damper "
             f"shapes: {self.n_dofs} coordinates"
         )
 
 
-def _modes_below(k_ii: sp.csc_array, m_ii: sp.csc_array, cutoff_Hz: float):
+def _modes_below(k_ii: sp.csc_array, m_ii: sp.csc_array, cutoff_Hz: float, factor):
     """Fixed-interface modes of one interior component up to ``cutoff_Hz`` (shift-invert
-    Lanczos at 0; asked again with more modes until the cut-off is passed)."""
+    Lanczos at 0 with ``factor`` of ``k_ii``; asked again with more modes until the cut-off
+    is passed)."""
     n = k_ii.shape[0]
     if n <= _FIRST_MODE_COUNT + 2:  # small: all modes, densely
         w2, phi = sla.eigh(k_ii.toarray(), m_ii.toarray())
@@ -97,7 +100,6 @@ def _modes_below(k_ii: sp.csc_array, m_ii: sp.csc_array, cutoff_Hz: float):
         keep = f <= cutoff_Hz
         return phi[:, keep], f[keep]
     k = _FIRST_MODE_COUNT
-    factor = factor_spd(k_ii)  # shift-invert at 0 by the Cholesky factor, not SuperLU
     inverse = spla.LinearOperator((n, n), matvec=factor.solve, dtype=float)
     while True:
         w2, phi = spla.eigsh(
@@ -112,18 +114,17 @@ def _modes_below(k_ii: sp.csc_array, m_ii: sp.csc_array, cutoff_Hz: float):
         k = min(n - 2, int(k * _GROWTH))
 
 
-def _groups(k_ii: sp.csc_array, tie: sp.csc_array) -> NDArray:
-    """A group label per interior DOF: its connected component of K_ii, components tied to
-    one and the same boundary DOF joined (so that every interface DOF belongs to one group
-    and the groups' dense blocks do not overlap)."""
-    n_comp, label = connected_components(k_ii, directed=False)
-    # components × interface incidence; two components sharing an interface DOF are joined
-    inc = sp.csr_array(
-        (np.ones(tie.nnz), (label[sp.coo_array(tie).row], sp.coo_array(tie).col)),
-        shape=(n_comp, tie.shape[1]),
-    )
-    _, joined = connected_components(sp.csr_array(inc @ inc.T), directed=False)
-    return joined[label]
+def _groups(k_ii: sp.csc_array) -> NDArray:
+    """A group label per interior DOF: its connected component of K_ii (the interior parts
+    that only boundary DOFs join: the spans of a viaduct, whose piers the run keeps FE)."""
+    return connected_components(k_ii, directed=False)[1]
+
+
+def _exclusive(q_c: NDArray, n_b: int, shared: NDArray) -> NDArray:
+    """A group's coordinates for its dense block: its modal ones and the interface DOFs no
+    other group is tied to. A boundary DOF tied to two groups (a pier top under two spans'
+    bearings) stays in the sparse part, so that no entry is in two blocks."""
+    return q_c[(q_c >= n_b) | ~shared[np.minimum(q_c, n_b - 1)]]
 
 
 def _start_vector(n: int) -> NDArray:
@@ -179,28 +180,41 @@ def craig_bampton(
     tie = abs(k_all[interior][:, boundary]) + abs(c_all[interior][:, boundary])
     tie = sp.csc_array(tie + abs(m_all[interior][:, boundary]))
     interface = np.flatnonzero(np.diff(tie.indptr) > 0)  # positions in ``boundary``
-    factor = factor_spd(k_ii)
-    psi = -factor.solve(k_all[interior][:, boundary[interface]].toarray())
-    has_dampers = damper_rows is not None and damper_rows.shape[0] > 0
-    shapes = (
-        factor.solve(sp.csr_array(damper_rows)[:, interior].toarray().T)
-        if has_dampers
-        else np.zeros((interior.size, 0))
-    )
-    label = _groups(k_ii, tie[:, interface])
+    label = _groups(k_ii)
     n_b = boundary.size
     comps, freqs, n_shapes, next_q = [], [], 0, n_b
     tied = sp.csc_array(tie[:, interface])
+    k_ib = sp.csc_array(k_all[interior][:, boundary[interface]])
+    has_dampers = damper_rows is not None and damper_rows.shape[0] > 0
+    dampers = sp.csc_array(sp.csr_array(damper_rows)[:, interior]) if has_dampers else None
+    # boundary DOFs tied to more than one group (no dense block may hold them twice)
+    groups_of = sp.csr_array(
+        (
+            np.ones(tied.nnz),
+            (label[tied.indices], np.repeat(np.arange(tied.shape[1]), np.diff(tied.indptr))),
+        ),
+        shape=(label.max() + 1 if label.size else 0, tied.shape[1]),
+    )
+    shared = np.zeros(n_b, dtype=bool)
+    shared[interface] = (groups_of > 0).sum(axis=0) > 1
+    # K_ii is block diagonal over the groups: each is factored, solved and reduced alone
     for group in range(label.max() + 1 if label.size else 0):
         idx = np.flatnonzero(label == group)
         k_c, m_c = sp.csc_array(k_ii[idx][:, idx]), sp.csc_array(m_ii[idx][:, idx])
-        phi_c, f_c = _modes_below(k_c, m_c, cutoff_Hz)
-        own = np.abs(shapes[idx]).max(axis=0) > 0 if shapes.shape[1] else np.zeros(0, bool)
-        extra = _with_damper_shapes(phi_c, shapes[idx][:, own], m_c)
-        n_shapes += extra.shape[1]
+        factor = factor_spd(k_c)
         ties = np.flatnonzero(np.diff(sp.csc_array(tied[idx]).indptr) > 0)  # its interface
+        psi = -factor.solve(sp.csc_array(k_ib[idx][:, ties]).toarray())
+        phi_c, f_c = _modes_below(k_c, m_c, cutoff_Hz, factor)
+        if dampers is not None:  # the static shapes of the dampers acting on this group
+            on_group = sp.csr_array(dampers[:, idx])
+            own = np.diff(on_group.indptr) > 0
+            shapes = factor.solve(on_group[own].toarray().T)
+        else:
+            shapes = np.zeros((idx.size, 0))
+        extra = _with_damper_shapes(phi_c, shapes, m_c)
+        n_shapes += extra.shape[1]
         n_modal = phi_c.shape[1] + extra.shape[1]
-        x_c = np.hstack([psi[idx][:, ties], phi_c, extra])
+        x_c = np.hstack([psi, phi_c, extra])
         q_c = np.concatenate([interface[ties], next_q + np.arange(n_modal)])
         comps.append((idx, x_c, q_c))
         freqs.append(f_c)
@@ -218,7 +232,8 @@ def craig_bampton(
         n_damper_shapes=n_shapes,
         n_interface=int(interface.size),
         cutoff_Hz=float(cutoff_Hz),
-        dense_blocks=tuple(q for _, _, q in comps),
+        dense_blocks=tuple(_exclusive(q, n_b, shared) for _, _, q in comps),
+        groups=tuple(q for _, _, q in comps),
     )
 
 

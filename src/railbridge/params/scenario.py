@@ -94,7 +94,7 @@ class RunConfig(_Record):
     # "en1990": the deck acceleration up to max(30 Hz, 1.5 f1, f3); "none": raw (to compare)
     deck_acceleration_filter: Literal["en1990", "none"]
     # "full": every DOF of the structure; "reduced": rails kept, the rest in Craig–Bampton
-    # modes; "auto": reduced up to solver.run.AUTO_REDUCED_MAX_SPANS spans, full above
+    # modes; "auto" (the default): the reduced structure, on any number of spans
     structure: Literal["auto", "full", "reduced"]
     reduced_cutoff_frequency_Hz: PositiveFloat
 

@@ -37,16 +37,10 @@ from railbridge.solver.setup import RunPlan
 from railbridge.solver.structural import StructuralNewmark
 from railbridge.solver.trains import RunContext
 from railbridge.structure.model import Structure, build_structure
-from railbridge.structure.track_lines import track_geometry
+from railbridge.structure.track_lines import Locality, track_geometry
 from railbridge.vehicle.definitions import vehicle_definition
 
-__all__ = ["AUTO_REDUCED_MAX_SPANS", "run_scenario", "with_vehicle"]
-
-#: ``[run] structure = "auto"`` reduces up to this many spans. The continuous slab ties all
-#: spans into one interior, whose modes and rail-seat constraint modes form one dense block
-#: growing with the square of the length: 3 spans run 10 % faster reduced, 10 spans took
-#: over 10 min to reduce where the full structure needs 7 min in all (docs/solver.md).
-AUTO_REDUCED_MAX_SPANS = 3
+__all__ = ["run_scenario", "with_vehicle"]
 
 _PROGRESS_EVERY = 500
 
@@ -144,7 +138,9 @@ def run_scenario(
         scenario.run.time_step_s,
         dense_blocks=reduction.dense_blocks if reduction is not None else (),
     )
-    geometry.use_integrator(integrator)
+    geometry.use_integrator(
+        integrator, _locality(structure, reduction) if reduction is not None else None
+    )
     if model.needs_compliance:
         geometry.ensure_green()
 
@@ -186,22 +182,39 @@ def _structure_model(scenario: Scenario, structure: Structure, geometry):
     (:func:`railbridge.modal.craig_bampton.craig_bampton`)."""
     full = (structure.mass, structure.damping, structure.stiffness)
     choice = scenario.run.structure
-    if choice == "auto":
-        choice = "reduced" if scenario.bridge.n_spans <= AUTO_REDUCED_MAX_SPANS else "full"
+    if choice == "auto":  # reduced on every bridge: each span is its own interior part
+        choice = "reduced"
     if choice == "full":
         return full, structure.observation_rows, None
     # the ballasted track's sleepers and ballast blocks stay FE beside the rails: each block
     # on its pads is a local mode near 80–200 Hz, hundreds of them below any useful cut-off
     track_bodies = [structure.group_dofs(kind) for kind in (NodeKind.SLEEPER, NodeKind.BALLAST)]
+    # every rail DOF stays (the axial ones too: the rails, continuous over the joints, would
+    # otherwise tie all spans into one interior), and so do the piers: each carries the
+    # bearings of two spans, which it would join likewise (one dense block growing with the
+    # square of the viaduct's length)
+    kept = [structure.group_dofs(kind) for kind in (NodeKind.RAIL, NodeKind.PIER)]
     reduction = craig_bampton(
         *full,
-        boundary=np.unique(np.concatenate([geometry.contact_dofs(), *track_bodies])),
+        boundary=np.unique(np.concatenate([geometry.contact_dofs(), *track_bodies, *kept])),
         cutoff_Hz=scenario.run.reduced_cutoff_frequency_Hz,
         damper_rows=structure.bearing_relative,
     )
     observe = sp.csr_array(structure.observation_rows @ reduction.transformation)
     matrices = (reduction.mass, reduction.damping, reduction.stiffness)
     return matrices, observe, reduction
+
+
+def _locality(structure: Structure, reduction) -> Locality:
+    """Where the reduced coordinates lie along the track: a kept DOF at its node's x, a
+    modal coordinate nowhere (NaN); the interior groups as the reduction made them."""
+    kept = np.flatnonzero(structure.full_to_reduced >= 0)  # full DOF of each structure DOF
+    full_dofs = kept[np.argsort(structure.full_to_reduced[kept])][reduction.boundary]
+    dofmap = structure.full.dofmap
+    nodes, _ = dofmap.labels(full_dofs)
+    x = np.full(reduction.n_dofs, np.nan)
+    x[: reduction.boundary.size] = dofmap.coordinates(nodes)[:, 0]
+    return Locality(x, reduction.groups)
 
 
 def _with_passage_times(ds: xr.Dataset, structure: Structure, passage: Passage) -> xr.Dataset:

@@ -99,6 +99,12 @@ class StructuralNewmark:
         self.n_dofs = k_eff.shape[0]
         self.factor = factor_spd(k_eff, method)
 
+    def effective_stiffness(self) -> sp.csc_array:
+        """K_eff = K + a1 C + a0 M, the matrix :meth:`solve` inverts (formed anew: for
+        factors of its parts, :mod:`railbridge.structure.track_lines`)."""
+        a0, a1 = self.c[0], self.c[1]
+        return sp.csc_array(self.stiffness + a1 * self.damping + a0 * self.mass)
+
     def solve(self, rhs: NDArray) -> NDArray:
         """K_eff⁻¹ rhs (one right-hand side, or several as columns)."""
         # Waves decaying far from the train leave subnormal numbers (< 1e-308) in the state;

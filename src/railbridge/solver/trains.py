@@ -27,13 +27,13 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.sparse as sp
-import scipy.sparse.linalg as spla
 from numpy.typing import NDArray
 
 from railbridge.contact.hertz import TreadKind, hertz_constant
 from railbridge.contact.wheel_rail import WheelRailLaw
 from railbridge.errors import InputError
 from railbridge.fem import Dof
+from railbridge.fem.factor import factor_spd
 from railbridge.irregularity.samples import IrregularitySample
 from railbridge.params.scenario import Scenario, TrainConfig, TrainModel
 from railbridge.params.vehicle_schema import VehicleKind
@@ -137,7 +137,7 @@ def rail_supports(scenario: Scenario, structure: Structure) -> tuple[RailSupport
     spec = full.rail_support
     x_probe = float(full.geometry.girder_start_m[0]) - 0.5 * scenario.track.fe_approach_length_m
     i = int(np.argmin(np.abs(full.rail_x_m - x_probe)))
-    lu = spla.splu(structure.stiffness.tocsc())
+    lu = factor_spd(structure.stiffness.tocsc())  # K is SPD: the structure is supported
     node = full.rail_nodes[0][i]
     stiff = []
     for comp in (Dof.UZ, Dof.UY):

@@ -33,6 +33,7 @@ import scipy.sparse as sp
 from numpy.typing import NDArray
 
 from railbridge.fem import Dof
+from railbridge.fem.factor import factor_spd
 from railbridge.structure.line_kernels import (
     accumulate_columns,
     gather_newmark_velocity,
@@ -45,18 +46,44 @@ from railbridge.structure.model import Structure
 from railbridge.track.builder import RAIL_HALF_GAUGE_M
 from railbridge.track.rail import rail_by_name
 
-__all__ = ["ContactRows", "TrackGeometry", "track_geometry"]
+__all__ = ["ContactRows", "Locality", "TrackGeometry", "green_windows", "track_geometry"]
 
 
 class EffectiveStiffness(Protocol):
-    """What the Green's functions need of an integrator: solves with its K_eff
-    (:class:`railbridge.solver.structural.StructuralNewmark`)."""
+    """What the Green's functions need of an integrator: solves with its K_eff and the
+    matrix itself (:class:`railbridge.solver.structural.StructuralNewmark`)."""
 
     def solve(self, rhs: NDArray) -> NDArray: ...
+
+    def effective_stiffness(self) -> sp.csc_array: ...
+
+
+@dataclass(frozen=True)
+class Locality:
+    """Where the coordinates of the integrated system lie along the track, so that the
+    Green's functions can be computed window by window on a long structure.
+
+    ``x_m`` (n,) is each coordinate's x (its node's), NaN for a modal coordinate;
+    ``groups`` are the coordinate sets that enter a window whole or not at all (a reduced
+    structure's interior groups: their interface DOFs and modal coordinates,
+    :class:`railbridge.modal.craig_bampton.ReducedStructure`).
+    """
+
+    x_m: NDArray
+    groups: tuple[NDArray, ...]
 
 
 _GREEN_DROP = 1e-8
 _GREEN_CHUNK = 256
+_WHOLE_SHARE = 0.9  # a window holding this share of the system uses the run's own factor
+#: A window holds the track this far beyond the groups it holds: the dynamic Green's
+#: function of a rail on its fasteners decays by e every 0.3–0.75 m (Δt = 0.5 ms … static),
+#: so 10 m leaves ≤ e⁻¹³ of it outside.
+_WINDOW_MARGIN_M = 10.0
+#: A group's modes enter the window of a column whose DOF lies within this distance of the
+#: group's DOFs (its slab is then loaded through the rail; farther, by less than 1e-6 of
+#: the column's largest displacement, tests/unit/structure/test_green_windows.py).
+_GROUP_REACH_M = 12.0
 _COMPONENTS = (Dof.UZ, Dof.RY, Dof.UY, Dof.RZ, Dof.RX)
 
 
@@ -119,6 +146,7 @@ class TrackGeometry:
         self.green: sp.csc_array | None = None
         self.blocks: NDArray | None = None
         self._integrator: EffectiveStiffness | None = None
+        self._locality: Locality | None = None
 
     def contact_dofs(self) -> NDArray:
         """Every DOF a contact row can touch (sorted): the rails', or the girder lines'."""
@@ -151,14 +179,19 @@ class TrackGeometry:
         return ContactRows(*locate_rows(x, w, *self._packed))
 
     # ------------------------------------------------------------------ Green's functions
-    def use_integrator(self, integrator: EffectiveStiffness) -> None:
+    def use_integrator(
+        self, integrator: EffectiveStiffness, locality: Locality | None = None
+    ) -> None:
         """Attach the integrator whose K_eff⁻¹ the Green's functions are of.
 
         They are computed on first need (:meth:`compliance`, or :meth:`response` of a
         nonzero force change): a moving-force run, whose forces never change, never pays
-        for them.
+        for them. With ``locality`` they are computed window by window
+        (:func:`green_windows`), each window's K_eff factored on its own: on a viaduct a
+        column then costs a span's solve, not the whole structure's.
         """
         self._integrator = integrator
+        self._locality = locality
         self.green = self.blocks = None
 
     def ensure_green(self) -> None:
@@ -174,21 +207,37 @@ class TrackGeometry:
             np.concatenate([li.dofs[li.dofs >= 0] for li in self.left + self.right])
         )
         n = self.n_dofs
-        data, rows, counts = [], [], []
-        for start in range(0, support.size, _GREEN_CHUNK):
-            block = support[start : start + _GREEN_CHUNK]
-            rhs = np.zeros((n, block.size))
-            rhs[block, np.arange(block.size)] = 1.0
-            g = integrator.solve(rhs).T  # one Green's function per row (level-3 block solves)
-            mag = np.abs(g)
-            keep = mag > _GREEN_DROP * mag.max(axis=1, keepdims=True)
-            col, row = np.nonzero(keep)  # by column, then by row: CSC order
-            rows.append(row.astype(np.int32))  # n < 2³¹: a third less memory to store and read
-            data.append(g[col, row])
-            counts.append(keep.sum(axis=1))
-            del g, mag, keep, col, row  # the next chunk's dense block takes their place
+        windows = (
+            [(support, np.arange(n))]
+            if self._locality is None
+            else green_windows(support, self._locality)
+        )
+        data, rows, counts, columns = [], [], [], []
+        k_eff = None
+        for cols, coords in windows:
+            if coords.size >= _WHOLE_SHARE * n:  # nearly all of it: the run's own factor
+                solve, coords = integrator.solve, np.arange(n)
+            else:
+                if k_eff is None:
+                    k_eff = integrator.effective_stiffness()
+                solve = factor_spd(sp.csc_array(k_eff[coords][:, coords])).solve
+            at = np.searchsorted(coords, cols)  # the columns' DOFs within the window
+            for start in range(0, cols.size, _GREEN_CHUNK):
+                block = at[start : start + _GREEN_CHUNK]
+                rhs = np.zeros((coords.size, block.size))
+                rhs[block, np.arange(block.size)] = 1.0
+                g = solve(rhs).T  # one Green's function per row (level-3 block solves)
+                mag = np.abs(g)
+                keep = mag > _GREEN_DROP * mag.max(axis=1, keepdims=True)
+                col, row = np.nonzero(keep)  # by column, then by row: CSC order
+                # n < 2³¹: int32 takes a third less memory to store and read
+                rows.append(coords[row].astype(np.int32))  # ``coords`` ascend: order kept
+                data.append(g[col, row])
+                counts.append(keep.sum(axis=1))
+                del g, mag, keep, col, row  # the next chunk's dense block takes their place
+            columns.append(cols)
         col_of = -np.ones(n, dtype=np.int64)
-        col_of[support] = np.arange(support.size)
+        col_of[np.concatenate(columns)] = np.arange(support.size)  # columns in window order
         self._col_of = col_of
         colptr = np.concatenate([[0], np.cumsum(np.concatenate(counts))])
         # joined one array at a time, each list freed at once: the peak stays near one copy
@@ -250,6 +299,47 @@ class TrackGeometry:
             raise ValueError("a contact force acts on a DOF without a Green's function")
         g = self.green
         return accumulate_columns(g.indptr, g.indices, g.data, cols, w[keep], self.n_dofs)
+
+
+def green_windows(
+    support: NDArray,
+    locality: Locality,
+    reach_m: float = _GROUP_REACH_M,
+    margin_m: float = _WINDOW_MARGIN_M,
+) -> list[tuple[NDArray, NDArray]]:
+    """Windows (columns, coordinates) whose K_eff blocks give the Green's columns of
+    ``support``, each column in one window.
+
+    A column's DOF at x reaches the groups whose DOFs come within ``reach_m`` of x; columns
+    reaching the same groups (and lying within 2 ``margin_m`` of one another) share a
+    window: those groups whole, and every positioned coordinate from ``margin_m`` before to
+    ``margin_m`` after them and the columns. The rest of the structure is held still, so the
+    window gives K_eff⁻¹'s columns to within what the margin and the reach leave out
+    (tests/unit/structure/test_green_windows.py).
+    """
+    x = np.asarray(locality.x_m, dtype=float)
+    xs = x[support]
+    if np.any(np.isnan(xs)):
+        raise ValueError("a contact DOF without a position along the track")
+    placed = ~np.isnan(x)
+    # a group tied to no positioned DOF (only to the ground) is reached by none
+    lo = np.array([np.min(x[g][placed[g]], initial=np.inf) for g in locality.groups])
+    hi = np.array([np.max(x[g][placed[g]], initial=-np.inf) for g in locality.groups])
+    reached = (xs[:, None] >= lo[None, :] - reach_m) & (xs[:, None] <= hi[None, :] + reach_m)
+    keys, which = np.unique(reached.reshape(xs.size, -1), axis=0, return_inverse=True)
+    windows = []
+    for k, key in enumerate(keys):
+        cols = support[which.ravel() == k]
+        cols = cols[np.argsort(x[cols], kind="stable")]
+        breaks = np.flatnonzero(np.diff(x[cols]) > 2.0 * margin_m) + 1
+        for run in np.split(cols, breaks):
+            a = np.min(lo[key], initial=x[run].min()) - margin_m
+            b = np.max(hi[key], initial=x[run].max()) + margin_m
+            inside = placed & (x >= a) & (x <= b)
+            for g in np.flatnonzero(key):
+                inside[locality.groups[g]] = True
+            windows.append((run, np.flatnonzero(inside)))
+    return windows
 
 
 def _pack(lines: list[_Line]) -> tuple:

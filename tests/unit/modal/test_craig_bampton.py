@@ -91,3 +91,36 @@ def test_dense_blocks_give_the_same_history_product():
     got = blocked.history_load(state)
     # the same products summed in another order
     np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-12 * abs(want).max())
+
+
+def test_parts_sharing_a_boundary_dof_stay_apart_and_exact():
+    """Both interior parts tied to the same boundary DOF 9 (a pier top under two spans):
+    still two groups; the shared DOF is in neither dense block, the blocks' history product
+    is the sparse one's and all modes kept give the full eigenfrequencies."""
+    m, c, k, damper = _system()
+    k = sp.lil_array(k)
+    kij = k[4, 35]  # move the spring 4-35 to 9-35
+    for i, j in ((4, 35), (9, 35)):
+        sign = 1.0 if (i, j) == (4, 35) else -1.0
+        k[i, i] += sign * kij
+        k[j, j] += sign * kij
+        k[i, j] -= sign * kij
+        k[j, i] -= sign * kij
+    k = sp.csr_array(k)
+    red = craig_bampton(m, c, k, BOUNDARY, cutoff_Hz=1e9, damper_rows=damper)
+    assert len(red.groups) == 2 and all(9 in g for g in red.groups)
+    a, b = (set(x.tolist()) for x in red.dense_blocks)
+    assert not a & b and 9 not in a | b
+    plain = StructuralNewmark(red.mass, red.damping, red.stiffness, 1e-3)
+    blocked = StructuralNewmark(
+        red.mass, red.damping, red.stiffness, 1e-3, dense_blocks=red.dense_blocks
+    )
+    state = NewmarkState(*(RNG.standard_normal(red.n_dofs) for _ in range(3)))
+    want = plain.history_load(state)
+    # the same products summed in another order
+    np.testing.assert_allclose(
+        blocked.history_load(state), want, rtol=1e-12, atol=1e-12 * abs(want).max()
+    )
+    full = sla.eigh(k.toarray(), m.toarray(), eigvals_only=True)
+    reduced = sla.eigh(red.stiffness.toarray(), red.mass.toarray(), eigvals_only=True)
+    np.testing.assert_allclose(reduced, full, rtol=1e-9)  # 1e-9: conditioning of K

@@ -12,7 +12,10 @@ import numpy as np
 import pytest
 
 from railbridge.params import scenario_from_dict
-from railbridge.solver.run import AUTO_REDUCED_MAX_SPANS, run_scenario
+from railbridge.solver.preflight import preflight
+from railbridge.solver.run import _structure_model, run_scenario
+from railbridge.structure.model import build_structure
+from railbridge.structure.track_lines import track_geometry
 
 TTB2D_CASE = (
     Path(__file__).resolve().parents[4] / "shared/reference/cases/ttb2d_default_smooth.toml"
@@ -80,10 +83,10 @@ def test_reduced_structure_gives_the_full_answers(name):
         np.testing.assert_allclose(got, want, rtol=0, atol=1e-2 * peak + floor, err_msg=key)
 
 
-@pytest.mark.parametrize(("n_spans", "model"), [(1, "Craig-Bampton"), (4, "full")])
-def test_auto_reduces_up_to_three_spans(n_spans, model):
-    """``structure = "auto"`` (the default) reduces a bridge of up to
-    AUTO_REDUCED_MAX_SPANS spans and keeps a longer one full (moving forces: cheap)."""
+@pytest.mark.parametrize("n_spans", [1, 4])
+def test_auto_reduces_any_bridge_one_part_per_span(n_spans):
+    """``structure = "auto"`` (the default) reduces a bridge of any length, each span its
+    own interior part (rails and piers kept: moving forces, cheap)."""
     sc = scenario_from_dict(
         {
             "bridge": {"n_spans": n_spans},
@@ -94,5 +97,20 @@ def test_auto_reduces_up_to_three_spans(n_spans, model):
         }
     )
     assert sc.run.structure == "auto"
-    assert AUTO_REDUCED_MAX_SPANS == 3
-    assert run_scenario(sc).attrs["structure_model"].startswith(model)
+    assert run_scenario(sc).attrs["structure_model"].startswith("Craig-Bampton")
+
+
+@pytest.mark.slow
+def test_a_viaducts_spans_are_reduced_apart():
+    """On a slab-track viaduct the rails (all their DOFs) and the piers stay, so the spans
+    share no interior DOF: one group and one dense block per span, of equal sizes for the
+    inner spans."""
+    sc = scenario_from_dict({"bridge": {"n_spans": 4}, "run": {"structure": "reduced"}})
+    structure = build_structure(sc, preflight(sc).setup.bearings)
+    geometry = track_geometry(structure, sc.track.rail)
+    _, _, reduction = _structure_model(sc, structure, geometry)
+    assert len(reduction.groups) == len(reduction.dense_blocks) == 4
+    sizes = [g.size for g in reduction.groups]
+    assert sizes[1] == sizes[2]
+    blocks = [set(b.tolist()) for b in reduction.dense_blocks]
+    assert all(not (a & b) for i, a in enumerate(blocks) for b in blocks[i + 1 :])
