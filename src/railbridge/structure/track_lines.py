@@ -20,7 +20,9 @@ wheelset's contact points A = R K_eff⁻¹ Rᵀ follows exactly, and (2) the str
 to a change of contact forces, u ← u + K_eff⁻¹ Rᵀ ΔF, without a second solve. Coupling of
 different wheelsets through K_eff⁻¹ (≥ 2.5 m apart) is neglected in A: at Δt ~ 1e-4 s the
 effective stiffness is dominated by inertia and the cross terms are below 1e-3 of the
-diagonal (they are still in the state update, which uses the full columns).
+diagonal (they are still in the state update, which uses the full columns). On a long
+reduced structure the columns are computed window by window (:func:`green_windows`), each
+from the K_eff of the spans and rails around its DOF: a span's solve, not the viaduct's.
 """
 
 from __future__ import annotations
@@ -82,7 +84,7 @@ _WHOLE_SHARE = 0.9  # a window holding this share of the system uses the run's o
 _WINDOW_MARGIN_M = 10.0
 #: A group's modes enter the window of a column whose DOF lies within this distance of the
 #: group's DOFs (its slab is then loaded through the rail; farther, by less than 1e-6 of
-#: the column's largest displacement, tests/unit/structure/test_green_windows.py).
+#: the column's largest displacement, tests/validation/structure/test_green_windows.py).
 _GROUP_REACH_M = 12.0
 _COMPONENTS = (Dof.UZ, Dof.RY, Dof.UY, Dof.RZ, Dof.RX)
 
@@ -315,7 +317,7 @@ def green_windows(
     window: those groups whole, and every positioned coordinate from ``margin_m`` before to
     ``margin_m`` after them and the columns. The rest of the structure is held still, so the
     window gives K_eff⁻¹'s columns to within what the margin and the reach leave out
-    (tests/unit/structure/test_green_windows.py).
+    (tests/validation/structure/test_green_windows.py).
     """
     x = np.asarray(locality.x_m, dtype=float)
     xs = x[support]
