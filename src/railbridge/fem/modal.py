@@ -61,6 +61,22 @@ def _normalise(shapes: NDArray, mass) -> NDArray:
     return phi * np.where(sign == 0, 1.0, sign)[None, :]
 
 
+def _shift_inverse(
+    k: sp.csc_array, m: sp.csc_array, sigma: float, pivot_threshold: float
+) -> spla.LinearOperator:
+    """(K − σM)⁻¹ as an operator, by SuperLU with a symmetric fill-reducing order; a
+    diagonal pivot is kept while it is at least ``pivot_threshold`` of its column's largest
+    entry (0: never pivot, for a definite K − σM)."""
+    lu = spla.splu(
+        sp.csc_array(k - sigma * m),
+        permc_spec="MMD_AT_PLUS_A",
+        diag_pivot_thresh=pivot_threshold,
+        options={"SymmetricMode": True},
+    )
+    n = k.shape[0]
+    return spla.LinearOperator((n, n), matvec=lu.solve, dtype=np.float64)
+
+
 def lowest_modes(
     stiffness: sp.sparray | sp.spmatrix | ArrayLike,
     mass: sp.sparray | sp.spmatrix | ArrayLike,
@@ -111,16 +127,9 @@ def lowest_modes(
         k_op, m_op = k, m
     else:
         k_op, m_op = sp.csc_array(stiffness), sp.csc_array(mass)
-        # K − σM is symmetric positive definite for σ < 0: factor it with a symmetric
-        # fill-reducing order and no pivoting (≈10× less fill than SuperLU's defaults on
-        # slab-track models, see benchmarks/fem_assembly.py)
-        lu = spla.splu(
-            sp.csc_array(k_op - shift_rad2_per_s2 * m_op),
-            permc_spec="MMD_AT_PLUS_A",
-            diag_pivot_thresh=0.0,
-            options={"SymmetricMode": True},
-        )
-        opinv = spla.LinearOperator((n, n), matvec=lu.solve, dtype=np.float64)
+        # K − σM is symmetric positive definite for σ < 0: no pivoting (≈10× less fill than
+        # SuperLU's defaults on slab-track models, see benchmarks/fem_assembly.py)
+        opinv = _shift_inverse(k_op, m_op, shift_rad2_per_s2, pivot_threshold=0.0)
         v0 = np.random.default_rng(_SEED).standard_normal(n)
         lam, phi = spla.eigsh(
             k_op, k=n_modes, M=m_op, sigma=shift_rad2_per_s2, which="LM", v0=v0, OPinv=opinv
@@ -166,16 +175,10 @@ def modes_near(
         pick = np.sort(np.argsort(np.abs(lam - sigma))[:n_modes])
         return Modes(lam[pick], _normalise(phi[:, pick], m))
     k_op, m_op = sp.csc_array(stiffness), sp.csc_array(mass)
-    # a symmetric fill-reducing order, the diagonal pivot preferred unless it is below a
-    # tenth of its column's largest entry (threshold pivoting keeps the indefinite factor
-    # stable): 3-4× less fill and time than SuperLU's defaults on a viaduct
-    lu = spla.splu(
-        sp.csc_array(k_op - sigma * m_op),
-        permc_spec="MMD_AT_PLUS_A",
-        diag_pivot_thresh=0.1,
-        options={"SymmetricMode": True},
-    )
-    opinv = spla.LinearOperator((n, n), matvec=lu.solve, dtype=np.float64)
+    # the diagonal pivot preferred unless it is below a tenth of its column's largest entry
+    # (threshold pivoting keeps the indefinite factor stable): 3-4× less fill and time than
+    # SuperLU's defaults on a viaduct
+    opinv = _shift_inverse(k_op, m_op, sigma, pivot_threshold=0.1)
     v0 = np.random.default_rng(_SEED).standard_normal(n)
     lam, phi = spla.eigsh(k_op, k=n_modes, M=m_op, sigma=sigma, which="LM", v0=v0, OPinv=opinv)
     order = np.argsort(lam)
