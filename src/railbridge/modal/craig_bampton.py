@@ -124,7 +124,10 @@ def _exclusive(q_c: NDArray, n_b: int, shared: NDArray) -> NDArray:
     """A group's coordinates for its dense block: its modal ones and the interface DOFs no
     other group is tied to. A boundary DOF tied to two groups (a pier top under two spans'
     bearings) stays in the sparse part, so that no entry is in two blocks."""
-    return q_c[(q_c >= n_b) | ~shared[np.minimum(q_c, n_b - 1)]]
+    modal = q_c >= n_b
+    keep = modal.copy()
+    keep[~modal] = ~shared[q_c[~modal]]
+    return q_c[keep]
 
 
 def _start_vector(n: int) -> NDArray:
@@ -187,16 +190,14 @@ def craig_bampton(
     k_ib = sp.csc_array(k_all[interior][:, boundary[interface]])
     has_dampers = damper_rows is not None and damper_rows.shape[0] > 0
     dampers = sp.csc_array(sp.csr_array(damper_rows)[:, interior]) if has_dampers else None
-    # boundary DOFs tied to more than one group (no dense block may hold them twice)
-    groups_of = sp.csr_array(
-        (
-            np.ones(tied.nnz),
-            (label[tied.indices], np.repeat(np.arange(tied.shape[1]), np.diff(tied.indptr))),
-        ),
-        shape=(label.max() + 1 if label.size else 0, tied.shape[1]),
-    )
+    # boundary DOFs tied to more than one group (no dense block may hold them twice): the
+    # groups of an interface column's interior rows differ (each column has at least one)
+    row_group, starts = label[tied.indices], tied.indptr[:-1]
     shared = np.zeros(n_b, dtype=bool)
-    shared[interface] = (groups_of > 0).sum(axis=0) > 1
+    if interface.size:
+        shared[interface] = np.minimum.reduceat(row_group, starts) != np.maximum.reduceat(
+            row_group, starts
+        )
     # K_ii is block diagonal over the groups: each is factored, solved and reduced alone
     for group in range(label.max() + 1 if label.size else 0):
         idx = np.flatnonzero(label == group)

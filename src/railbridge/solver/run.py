@@ -208,8 +208,7 @@ def _structure_model(scenario: Scenario, structure: Structure, geometry):
 def _locality(structure: Structure, reduction) -> Locality:
     """Where the reduced coordinates lie along the track: a kept DOF at its node's x, a
     modal coordinate nowhere (NaN); the interior groups as the reduction made them."""
-    kept = np.flatnonzero(structure.full_to_reduced >= 0)  # full DOF of each structure DOF
-    full_dofs = kept[np.argsort(structure.full_to_reduced[kept])][reduction.boundary]
+    full_dofs = structure.full.reduction.retained[reduction.boundary]
     dofmap = structure.full.dofmap
     nodes, _ = dofmap.labels(full_dofs)
     x = np.full(reduction.n_dofs, np.nan)

@@ -94,8 +94,7 @@ class StructuralNewmark:
             gamma / beta - 1.0,  # a4
             dt * (gamma / (2.0 * beta) - 1.0),  # a5
         )
-        a0, a1 = self.c[0], self.c[1]
-        k_eff = (self.stiffness + a1 * self.damping + a0 * self.mass).tocsc()
+        k_eff = self.effective_stiffness()
         self.n_dofs = k_eff.shape[0]
         self.factor = factor_spd(k_eff, method)
 

@@ -328,7 +328,7 @@ def green_windows(
     lo = np.array([np.min(x[g][placed[g]], initial=np.inf) for g in locality.groups])
     hi = np.array([np.max(x[g][placed[g]], initial=-np.inf) for g in locality.groups])
     reached = (xs[:, None] >= lo[None, :] - reach_m) & (xs[:, None] <= hi[None, :] + reach_m)
-    keys, which = np.unique(reached.reshape(xs.size, -1), axis=0, return_inverse=True)
+    keys, which = np.unique(reached, axis=0, return_inverse=True)
     windows = []
     for k, key in enumerate(keys):
         cols = support[which.ravel() == k]
