@@ -27,7 +27,10 @@ def case_scenario(
     the time step and structure model if given."""
     data = tomllib.loads(scenario_to_toml(load_scenario(path)))
     for table, values in (changes or {}).items():
-        data.setdefault(table, {}).update(values)
+        if isinstance(values, list):  # an array of tables ([[trains]]): replaced whole
+            data[table] = values
+        else:
+            data.setdefault(table, {}).update(values)
     if time_step is not None:
         data["run"]["time_step_s"] = time_step
     if structure is not None:

@@ -63,6 +63,33 @@ NOTES = {
     "5 x-sliding-z, 6 y-sliding-x, 7 y-sliding-z, 8 xy-sliding-z",
     "damage.rate": "damage rate μ, K_d = (1 − μ) K₀ (seed eq 11)",
     "damage.span": "span of the damaged bearing",
+    "train.track": "the track train 1 runs on; absent: 1 (2 needs `[second_track]`)",
+    "train.direction": 'train 1\'s direction along x; absent: "+x" (from the first girder)',
+    "second_track": "`[second_track]`: the other track of a double-track deck, built as "
+    "`[track]` says; absent: a single-track deck (docs/scenario.md, Tracks and trains)",
+    "second_track.offset_m": "track 2's centre from the girder axis, +y to the left (the "
+    "seed's girder: -2.5); at least `track.slab_width_m` from track 1",
+    "second_track.irregularity_seed": "seed of track 2's own irregularity sample (the "
+    "spectrum and window of `[irregularity]`); the loader's default: `run.seed` + 1",
+    "second_track.irregularity_file": 'with `irregularity.spectrum = "file"`: track 2\'s '
+    "own profile CSV (as `irregularity.file`); the defects lie on track 1",
+    "second_track.irregularity_file_sha256": "set by the loader, as `irregularity.file_sha256`",
+    "trains": "`[[trains]]` entries: further trains (train 2, 3, …) with the model and "
+    "contact keys of `[train]`; none by default",
+    "trains.track": "the track it runs on",
+    "trains.direction": '"+x": from the first girder to the last; "-x": the other way',
+    "trains.vehicle": "default: `train.vehicle` (with its `[[train.cars]]`)",
+    "trains.n_cars": "default: `train.n_cars`",
+    "trains.speed_km_per_h": "default: `train.speed_km_per_h`",
+    "trains.car_length_m": "default: `train.car_length_m`",
+    "trains.cars": "`[[trains.cars]]`: its own formation, as `[[train.cars]]`",
+    "trains.cars.vehicle": "a library name, a vehicle file or an inline table",
+    "trains.cars.count": "cars of this vehicle",
+    "trains.cars.car_length_m": "coupler-to-coupler length; default the entry's `car_length_m`",
+    "trains.start_m": "x of its leading axle at t = 0 (x = 0 at the first girder's start); "
+    "clear of the FE track",
+    "trains.meet_at_m": "x on the bridge where its leading axle meets train 1's (the other "
+    "track); with neither key it starts its lead-in before the bridge end it enters by",
 }
 
 

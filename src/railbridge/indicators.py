@@ -332,11 +332,11 @@ def without_not_produced(
         return ds
     out = ds.copy()
     for name in names:
-        attrs = {
-            **ds[name].attrs,
-            "comment": f"not produced by train.model = {train_model!r} (n/a): NaN",
-        }
-        out[name] = xr.DataArray(np.nan, attrs=attrs)
+        comment = f"not produced by train.model = {train_model!r} (n/a): NaN"
+        out[name] = xr.DataArray(np.nan, attrs={**ds[name].attrs, "comment": comment})
+        per_train = f"{name}_by_train"  # a run of several trains (solver.multi_train)
+        if per_train in ds:
+            out[per_train] = xr.full_like(ds[per_train], np.nan).assign_attrs(comment=comment)
     return out
 
 
@@ -379,6 +379,36 @@ def indicator_table(ds: xr.Dataset, indicators: Sequence[Indicator] = INDICATORS
         if ind.in_g:
             g = float(ds[ind.name]) / STANDARD_GRAVITY
             lines.append(f"{'  (' + ind.label.removesuffix(' acc.') + ', in g)':28s} {g:12.5g}  g")
+    lines += _train_blocks(ds, indicators)
     if "verdict" in ds.attrs:
         lines.append(f"verdict: {ds.attrs['verdict']} (limits of this case: docs/solver.md)")
     return "\n".join(lines)
+
+
+def _train_blocks(ds: xr.Dataset, indicators: Sequence[Indicator]) -> list[str]:
+    """Per train of a run with several (:mod:`railbridge.solver.multi_train`), its train
+    indicators against the case's limits; the rows above are the maxima over all trains."""
+    if "train" not in ds.dims:
+        return []
+    lines = []
+    for i, k in enumerate(ds["train"].values):
+        d = "+x" if int(ds["train_direction"].values[i]) > 0 else "-x"
+        speed = float(ds["train_speed"].values[i]) * 3.6
+        lines.append(f"train {k} (track {int(ds['train_track'].values[i])}, {d}, {speed:g} km/h)")
+        for ind in by_group(Group.TRAIN, indicators):
+            name = f"{ind.name}_by_train"
+            if name not in ds:
+                continue
+            value = float(ds[name].values[i]) * ind.display_scale
+            limit = ds.attrs.get(f"limit_{ind.name}")
+            lim = f"{float(limit):.4g}" if limit is not None else "-"
+            if not np.isfinite(value):
+                verdict, shown = "n/a", "n/a"
+            else:
+                verdict = "-" if limit is None else ("pass" if value <= limit else "fail")
+                shown = f"{value:12.5g}"
+            label = "  " + ind.label
+            lines.append(
+                f"{label:28s} {shown:>12s}  {ind.display_units:5s} {lim:>7s}  {verdict}".rstrip()
+            )
+    return lines

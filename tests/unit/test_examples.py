@@ -12,7 +12,7 @@ from railbridge.cli import main
 TESTS = Path(__file__).resolve().parents[1]
 EXAMPLES = TESTS.parent / "examples"
 SCENARIOS = ["assess_damaged.toml", "beam_with_a_vehicle_file.toml", "dipped_joint.toml",
-             "formation.toml"]  # fmt: skip
+             "formation.toml", "double_track_meeting.toml"]  # fmt: skip
 VEHICLES = ["my_crh380b.toml", "power_car.toml", "single_axle.toml", "sprung_mass.toml",
             "twelve_axles.toml"]  # fmt: skip
 

@@ -240,3 +240,30 @@ def test_a_full_vehicle_files_vertical_modes_follow_from_its_own_springs(name, t
         # docs/vehicle.md) decouples these exactly: only round-off differs (found 1e-13)
         assert frequency[i] == pytest.approx(expected, rel=1e-9), mode
         assert description[i] == mode
+
+
+def test_double_track_meeting_puts_the_fronts_together_at_mid_span(tmp_path):
+    # moving forces of two-car trains on the girders (no track): the layout, not the vehicles
+    cheap = {
+        "run": {"run_out_time_s": 0.0},
+        "train": {"model": "moving_force", "n_cars": 2},
+        "track": {"model": "none"},
+        "irregularity": {"spectrum": "none"},
+    }
+    ds = _run(_example_copy(tmp_path, "double_track_meeting.toml", cheap))
+    sc = tomllib.loads(ds.attrs["scenario"])
+    (other,) = sc["trains"]
+    speed = sc["train"]["speed_km_per_h"] / 3.6
+    # train 1 starts its lead-in before the girder (no FE approach without rails)
+    t_meet = (other["meet_at_m"] + sc["run"]["lead_in_length_m"]) / speed
+    front_2 = float(ds.train_leading_axle_start[1]) - other["speed_km_per_h"] / 3.6 * t_meet
+    assert front_2 == pytest.approx(other["meet_at_m"], abs=1e-9)
+    assert list(ds.train_track.values) == [1, 2] and list(ds.train_direction.values) == [1, -1]
+    assert set(ds.wheel_train.values) == {1, 2} and ds.wheel.size == 2 * 2 * 8
+    # two trains load the girder at once: deeper than either train's own passage could be,
+    # so the deepest mid-span deflection comes while both are on the span
+    both_on = (ds.time >= ds.train_span_entry_time.max("train")) & (
+        ds.time <= ds.train_span_exit_time.min("train")
+    )
+    deepest = float(ds.time[ds.bridge_midspan_vertical_displacement.isel(span=0).argmin("time")])
+    assert bool(both_on.sel(time=deepest))

@@ -26,11 +26,17 @@ def scenario() -> None:
     help="slab: CRTS slab track, Chinese ballastless spectrum 2-200 m; ballasted: ballasted "
     "track, German low interference 2-120 m.",
 )
-def scenario_default(track: str) -> None:
+@click.option(
+    "--double-track",
+    is_flag=True,
+    help="add a second track at the girder's other side and a second train meeting train 1 "
+    "at mid-span (docs/scenario.md, Tracks and trains).",
+)
+def scenario_default(track: str, double_track: bool) -> None:
     """Print the built-in default scenario (TOML), a starting point to edit."""
     from railbridge.params import default_scenario_text
 
-    click.echo(default_scenario_text(track), nl=False)
+    click.echo(default_scenario_text(track, double_track=double_track), nl=False)
 
 
 @scenario.command("from")

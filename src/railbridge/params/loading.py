@@ -47,12 +47,38 @@ _BALLASTED_LINES = {
 }
 
 
-def default_scenario_text(track: str = "slab") -> str:
+#: ``railbridge scenario default --double-track``: the tables added to the default.
+_DOUBLE_TRACK = """
+# Double-track deck (railbridge scenario default --double-track): the seed's girder carries
+# a second track at the girder's other side, and a second train meets train 1 on it. Train 1
+# is [train] above (track 1, towards +x); further trains are [[trains]] entries, which take
+# the model and contact keys of [train] and, unless they say, its formation and speed.
+[second_track]
+offset_m = -2.5                   # track 2's centre to the right (-y) of the girder axis
+irregularity_seed = 20221129      # its own irregularity sample (default: run.seed + 1)
+
+[[trains]]
+track = 2                         # the train runs on track 2
+direction = "-x"                  # towards -x: it enters the bridge by the last girder's end
+meet_at_m = 16.3                  # the leading axles meet at mid-span (x = 0: the girder start)
+# speed_km_per_h = 300.0          # default: [train]'s; also vehicle, n_cars, car_length_m
+# start_m = 300.0                 # instead of meet_at_m: its leading axle's x at t = 0
+"""
+
+
+def default_scenario_text(track: str = "slab", *, double_track: bool = False) -> str:
     """The commented built-in default scenario, as printed by ``railbridge scenario default``.
 
     ``track = "ballasted"`` gives the same case on ballasted track with the German
-    low-interference spectrum over 2-120 m (``scenario default --track ballasted``).
+    low-interference spectrum over 2-120 m (``scenario default --track ballasted``);
+    ``double_track`` adds a second track and a second train meeting train 1 at mid-span
+    (``--double-track``).
     """
+    text = _default_text(track)
+    return text + _DOUBLE_TRACK if double_track else text
+
+
+def _default_text(track: str) -> str:
     text = resources.files("railbridge.params").joinpath(_DEFAULT_RESOURCE).read_text("utf-8")
     if track == "slab":
         return text
@@ -126,6 +152,60 @@ def _resolve_vehicle(merged: dict[str, Any], source: str, base_dir: Path | None)
     merged["train"] = {**train, "vehicle": vehicle}
 
 
+#: What a ``[[trains]]`` entry takes from ``[train]`` when it does not say.
+_INHERITED_TRAIN_KEYS = ("vehicle", "n_cars", "speed_km_per_h", "car_length_m", "cars")
+
+
+def _resolve_trains(merged: dict[str, Any], source: str, base_dir: Path | None) -> None:
+    """Complete every ``[[trains]]`` entry from the resolved ``[train]``: the formation and
+    speed it does not give are train 1's; its vehicle files and ``[[trains.cars]]`` are
+    resolved as ``[train]``'s are (:func:`_resolve_vehicle`)."""
+    entries = merged.get("trains")
+    train = merged.get("train")
+    if not isinstance(entries, list) or not isinstance(train, Mapping):
+        return
+    out = []
+    for k, entry in enumerate(entries):
+        if not isinstance(entry, Mapping):
+            raise InputError(f"{source}: trains[{k + 1}] = {entry!r}: allowed: a table")
+        own = dict(entry)
+        if "vehicle" not in own and "cars" not in own:  # the formation of train 1, whole
+            own.update({key: train[key] for key in ("vehicle", "cars") if key in train})
+            own.setdefault("n_cars", train.get("n_cars"))
+        elif "cars" not in own:
+            own["cars"] = []
+        holder = {"train": own}
+        _resolve_vehicle(holder, f"{source} trains[{k + 1}]", base_dir)
+        own = dict(holder["train"])
+        for key in _INHERITED_TRAIN_KEYS:
+            if key not in own and key in train:
+                own[key] = train[key]
+        out.append(own)
+    merged["trains"] = out
+
+
+def _resolve_second_track(merged: dict[str, Any], source: str, base_dir: Path | None) -> None:
+    """``[second_track]``: its irregularity seed (default ``run.seed`` + 1) and its profile
+    file made absolute with its sha256, as ``[irregularity] file``'s."""
+    second = merged.get("second_track")
+    if not isinstance(second, Mapping):
+        return
+    second = dict(second)
+    seed = merged.get("run", {}).get("seed")
+    if "irregularity_seed" not in second and isinstance(seed, int):
+        second["irregularity_seed"] = seed + 1
+    if isinstance(second.get("irregularity_file"), str):
+        path, digest = _profile_digest(
+            second["irregularity_file"],
+            second.get("irregularity_file_sha256"),
+            source,
+            base_dir,
+            "second_track.irregularity_file",
+        )
+        second.update(irregularity_file=path, irregularity_file_sha256=digest)
+    merged["second_track"] = second
+
+
 def _vehicle_value(vehicle: Any, source: str, base_dir: Path | None, key: str) -> Any:
     """A ``vehicle`` value with a file path replaced by its validated definition."""
     if isinstance(vehicle, str) and _is_path(vehicle):
@@ -187,7 +267,18 @@ def _resolve_profile(merged: dict[str, Any], source: str, base_dir: Path | None)
     irr = merged.get("irregularity")
     if not isinstance(irr, Mapping) or not isinstance(irr.get("file"), str):
         return
-    path = Path(irr["file"])
+    path, digest = _profile_digest(
+        irr["file"], irr.get("file_sha256"), source, base_dir, "irregularity.file"
+    )
+    merged["irregularity"] = {**irr, "file": path, "file_sha256": digest}
+
+
+def _profile_digest(
+    name: str, stored: Any, source: str, base_dir: Path | None, key: str
+) -> tuple[str, str]:
+    """The absolute path of profile file ``name`` (key ``key``) and its sha256; a file that
+    differs from its ``stored`` digest is refused."""
+    path = Path(name)
     if not path.is_absolute():
         path = (base_dir or Path.cwd()) / path
     note_input(path)
@@ -196,18 +287,15 @@ def _resolve_profile(merged: dict[str, Any], source: str, base_dir: Path | None)
         with path.open("rb") as fh:  # in chunks: a large file is not held in memory
             digest = hashlib.file_digest(fh, "sha256").hexdigest()
     except FileNotFoundError:
-        raise InputError(
-            f"{source}: irregularity.file = {irr['file']!r}: profile file {path} not found"
-        ) from None
+        raise InputError(f"{source}: {key} = {name!r}: profile file {path} not found") from None
     except OSError as exc:
-        raise InputError(f"{source}: irregularity.file = {irr['file']!r}: {exc}") from None
-    stored = irr.get("file_sha256")
+        raise InputError(f"{source}: {key} = {name!r}: {exc}") from None
     if stored is not None and stored != digest:
         raise InputError(
-            f"{source}: irregularity.file {path} has changed since this scenario was resolved "
+            f"{source}: {key} {path} has changed since this scenario was resolved "
             f"(sha256 {digest[:12]}…, stored {str(stored)[:12]}…); allowed: the same file"
         )
-    merged["irregularity"] = {**irr, "file": str(path.resolve()), "file_sha256": digest}
+    return str(path.resolve()), digest
 
 
 #: What ``[bridge] supports = "simple"`` means: the idealised simply supported beam of
@@ -273,7 +361,9 @@ def scenario_from_dict(
     merged = _deep_merge(_default_dict(), _apply_simple_supports(data, source))
     base = Path(base_dir) if base_dir is not None else None
     _resolve_vehicle(merged, source, base)
+    _resolve_trains(merged, source, base)
     _resolve_profile(merged, source, base)
+    _resolve_second_track(merged, source, base)
     try:
         # JSON mode: strict types, but TOML strings are accepted for enums and arrays for tuples.
         return Scenario.model_validate_json(json.dumps(merged))
@@ -315,7 +405,11 @@ def load_scenario(path: str | Path | None) -> Scenario:
 def scenario_to_toml(scenario: Scenario) -> str:
     """The fully resolved scenario as TOML text (stored in every result file)."""
     data = scenario.model_dump(mode="json", exclude_none=True)
-    data["damage"] = list(data.get("damage", ()))
-    if not data["damage"]:
-        del data["damage"]
+    for key in ("damage", "trains"):  # an empty array of tables: no key (as written)
+        data[key] = list(data.get(key, ()))
+        if not data[key]:
+            del data[key]
+    for entry in data.get("trains", ()):
+        if not entry.get("cars"):
+            entry.pop("cars", None)
     return tomli_w.dumps(data)

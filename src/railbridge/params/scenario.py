@@ -35,10 +35,13 @@ __all__ = [
     "ReferenceFrequencyMode",
     "RunConfig",
     "Scenario",
+    "SecondTrackConfig",
     "TrackConfig",
     "TrackModel",
     "TrainConfig",
+    "TrainEntry",
     "TrainModel",
+    "TravelDirection",
 ]
 
 
@@ -56,6 +59,18 @@ class TrackModel(StrEnum):
     SLAB = "slab"
     BALLASTED = "ballasted"
     NONE = "none"
+
+
+class TravelDirection(StrEnum):
+    """Which way a train runs along the bridge (x: from the first girder to the last)."""
+
+    POSITIVE = "+x"
+    NEGATIVE = "-x"
+
+    @property
+    def sign(self) -> int:
+        """+1 or −1: the sign of the train's velocity along x."""
+        return 1 if self is TravelDirection.POSITIVE else -1
 
 
 class BearingLaw(StrEnum):
@@ -137,6 +152,19 @@ class TrainConfig(_Record):
     flange_stiffness_N_per_m: PositiveFloat
     friction_coefficient: Annotated[float, Field(gt=0.0, le=1.0)]
     cars: tuple[CarEntry, ...] = ()
+    # train 1's track and direction on a double-track deck (absent: track 1, "+x")
+    track: Annotated[int, Field(ge=1, le=2)] | None = None
+    direction: TravelDirection | None = None
+
+    @property
+    def track_number(self) -> int:
+        """The track train 1 runs on (1 unless ``track`` says 2)."""
+        return 1 if self.track is None else self.track
+
+    @property
+    def direction_sign(self) -> int:
+        """+1 (``"+x"``, the default) or −1 (``"-x"``)."""
+        return 1 if self.direction is None else self.direction.sign
 
     @model_validator(mode="after")
     def _formation_consistent(self) -> TrainConfig:
@@ -156,6 +184,65 @@ class TrainConfig(_Record):
     def speed_m_per_s(self) -> float:
         """Speed in m/s (:func:`railbridge.params.units.m_per_s`)."""
         return m_per_s(self.speed_km_per_h)
+
+
+class TrainEntry(_Record):
+    """One ``[[trains]]`` entry: a further train (train 2, 3, …; ``[train]`` is train 1).
+
+    It runs the model and the wheel–rail contact keys of ``[train]``; its formation and
+    speed default to ``[train]``'s (the loader fills them in, so the resolved scenario
+    states them). Its position in time is one of ``start_m`` (x of its leading axle at
+    t = 0) or ``meet_at_m`` (x where its leading axle meets train 1's, on the bridge, on
+    the other track); with neither it starts as train 1 does, ``run.lead_in_length_m``
+    before the bridge end it enters by. x runs from the first girder's start (x = 0)
+    along the bridge.
+    """
+
+    track: Annotated[int, Field(ge=1, le=2)]
+    direction: TravelDirection
+    vehicle: Annotated[str, Field(min_length=1)] | VehicleSpec
+    n_cars: Annotated[int, Field(ge=1, le=64)]
+    speed_km_per_h: Annotated[float, Field(gt=0.0, le=600.0)]
+    car_length_m: PositiveFloat
+    cars: tuple[CarEntry, ...] = ()
+    start_m: float | None = None
+    meet_at_m: float | None = None
+
+    @model_validator(mode="after")
+    def _one_position(self) -> TrainEntry:
+        if self.start_m is not None and self.meet_at_m is not None:
+            raise ValueError(
+                f"start_m = {self.start_m} and meet_at_m = {self.meet_at_m}; allowed: one "
+                "of them (or neither: the train starts its lead-in before the bridge)"
+            )
+        if self.cars and sum(car.count for car in self.cars) != self.n_cars:
+            raise ValueError(
+                f"n_cars = {self.n_cars} with [[trains.cars]] of "
+                f"{sum(car.count for car in self.cars)} cars; allowed: the cars' total"
+            )
+        return self
+
+    @property
+    def speed_m_per_s(self) -> float:
+        """Speed in m/s (:func:`railbridge.params.units.m_per_s`)."""
+        return m_per_s(self.speed_km_per_h)
+
+
+class SecondTrackConfig(_Record):
+    """``[second_track]``: the other track of a double-track deck (track 2).
+
+    It is built as ``[track]`` says (type, rails, fasteners, slab or ballast), centred
+    ``offset_m`` from the girder axis (+y to the left), and carries its own irregularity
+    sample: the spectrum and wavelength window of ``[irregularity]`` drawn with
+    ``irregularity_seed`` (the loader's default: ``run.seed`` + 1), or its own measured
+    profile ``irregularity_file`` when ``irregularity.spectrum = "file"``. The defects of
+    ``[[irregularity.defect]]`` lie on track 1.
+    """
+
+    offset_m: float
+    irregularity_seed: Annotated[int, Field(ge=0, lt=2**63)]
+    irregularity_file: Annotated[str, Field(min_length=1)] | None = None  # made absolute
+    irregularity_file_sha256: Annotated[str, Field(pattern=r"^[0-9a-f]{64}$")] | None = None
 
 
 class BallastConfig(_Record):
@@ -400,6 +487,46 @@ class Scenario(_Record):
     bearings: BearingsConfig
     irregularity: IrregularityConfig
     damage: tuple[DamageEntry, ...] = ()
+    second_track: SecondTrackConfig | None = None
+    trains: tuple[TrainEntry, ...] = ()
+
+    @property
+    def track_offsets_m(self) -> tuple[float, ...]:
+        """Lateral offset of every track's centre from the girder axis: track 1, then 2."""
+        first = (self.bridge.track_offset_m,)
+        return first if self.second_track is None else (*first, self.second_track.offset_m)
+
+    @model_validator(mode="after")
+    def _tracks_consistent(self) -> Scenario:
+        second = self.second_track
+        if second is not None:
+            gap = abs(second.offset_m - self.bridge.track_offset_m)
+            if gap < self.track.slab_width_m:
+                raise ValueError(
+                    f"second_track.offset_m = {second.offset_m} lies {gap:g} m from track 1 "
+                    f"(bridge.track_offset_m = {self.bridge.track_offset_m}); allowed: at "
+                    f"least track.slab_width_m = {self.track.slab_width_m} m apart"
+                )
+            file = self.irregularity.spectrum is IrregularitySpectrum.FILE
+            if file != (second.irregularity_file is not None):
+                raise ValueError(
+                    f"second_track.irregularity_file = {second.irregularity_file!r} with "
+                    f"irregularity.spectrum = {self.irregularity.spectrum.value!r}; allowed: "
+                    "a file for track 2 exactly when spectrum = 'file'"
+                )
+        n_tracks = len(self.track_offsets_m)
+        if self.train.track_number > n_tracks:
+            raise ValueError(
+                f"train.track = {self.train.track}, but the deck has {n_tracks} track(s); "
+                f"allowed: 1..{n_tracks} (a [second_track] table adds track 2)"
+            )
+        for k, entry in enumerate(self.trains):
+            if entry.track > n_tracks:
+                raise ValueError(
+                    f"trains[{k + 1}].track = {entry.track}, but the deck has {n_tracks} "
+                    f"track(s); allowed: 1..{n_tracks} (a [second_track] table adds track 2)"
+                )
+        return self
 
     @model_validator(mode="after")
     def _damage_consistent(self) -> Scenario:

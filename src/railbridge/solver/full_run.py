@@ -61,7 +61,7 @@ from railbridge.vehicle import (
 )
 from railbridge.vehicle.train import Train
 
-__all__ = ["FullHistory", "FullRunSetup", "simulate_full"]
+__all__ = ["FullHistory", "FullRunSetup", "simulate_full", "simulate_full_trains"]
 
 _NEWTON_ITERATIONS = 4
 _LATERAL_ITERATIONS = 2  # quasi-Newton on Q; a third evaluation gives the final forces
@@ -82,6 +82,7 @@ class FullRunSetup:
     leading_axle_start_m: float
     n_steps: int
     observe: object  # sparse (n_observed × n_dofs) observation rows
+    direction: int = 1  # +1: along +x; −1: towards −x (its frame turned 180° about z)
 
 
 @dataclass(frozen=True)
@@ -263,7 +264,7 @@ class _Recorder:
     @classmethod
     def create(cls, n_steps: int, observe, train: Train, p0: NDArray) -> _Recorder:
         n_rec = n_steps + 1  # every step: the result is filtered and decimated later
-        n_obs, n_cars = observe.shape[0], train.n_cars
+        n_obs, n_cars = (0 if observe is None else observe.shape[0]), train.n_cars
         n_ws = 4 * n_cars
         rec = {
             "t": np.zeros(n_rec),
@@ -281,7 +282,7 @@ class _Recorder:
             np.asarray(getattr(dofs, name))
             for name in ("carbody_z", "carbody_pitch", "carbody_y", "carbody_yaw")
         )
-        return cls(rec, sp.csr_array(observe), train, carbody)
+        return cls(rec, None if observe is None else sp.csr_array(observe), train, carbody)
 
     def store(self, i: int, t: float, state: NewmarkState, p, q, qdd) -> None:
         """Row i: observed structure, wheel forces, carbody accelerations over both bogies
@@ -289,10 +290,11 @@ class _Recorder:
         rec, obs = self.rec, self.observe
         l_c = self.train.bogie_half_distances_m  # (n_cars,), each car's own
         rec["t"][i] = t
-        observe_into(
-            obs.indptr, obs.indices, obs.data, state.u, state.v, state.a,
-            rec["u"][i], rec["v"][i], rec["a"][i],
-        )  # fmt: skip
+        if obs is not None:
+            observe_into(
+                obs.indptr, obs.indices, obs.data, state.u, state.v, state.a,
+                rec["u"][i], rec["v"][i], rec["a"][i],
+            )  # fmt: skip
         rec["p"][i] = p
         rec["q"][i] = q
         zc, pitch, yc, yaw = (qdd[d] for d in self.carbody)
@@ -306,109 +308,187 @@ class _Recorder:
         return FullHistory(r["t"], r["u"], r["v"], r["a"], r["p"], r["q"], r["cv"], r["cl"])
 
 
+class _TrainLoop:
+    """One train's share of the coupled step (module docstring): its vehicles, contact,
+    reduced-track supports and records. The structure is shared: every train's loads enter
+    the one solve of step 2 and every train's force change the update of step 5. Trains
+    (and tracks) couple through the structure's response to the previous step's forces,
+    as distant wheelsets of one train do (track_lines docstring)."""
+
+    def __init__(self, integrator, geometry: TrackGeometry, setup: FullRunSetup, observe):
+        train = self.train = setup.train
+        self.setup, self.geometry = setup, geometry
+        self.system = build_vehicle_system(train)
+        self.n_cars = n_cars = train.n_cars
+        self.n_ws = n_ws = n_cars * 4
+        self.v = train.speed_m_per_s
+        self.n = integrator.n_dofs
+        law = setup.law
+        self.offsets = np.asarray(train.axle_offsets_m, dtype=float).reshape(n_ws)
+        p0 = np.asarray(train.static_wheel_loads_N, dtype=float).reshape(n_ws, 2)
+        self.g_hertz = law.hertz_constant_m_per_N23
+        self.delta0 = self.g_hertz * p0 ** (2.0 / 3.0)
+        creep_ref = reference_constants(law, float(p0.mean()))
+        self.constants = law_constants(law, creep_ref, self.v)  # for the compiled wheel forces
+        self.transfer = contact_point_transfer(train)  # (2 sides, 3 xyz, 5 dofs)
+        self.veh, z_static = _static_start(train, self.system, setup, p0)
+        self.s_int = np.zeros((n_cars, self.system.n_internal_per_car))
+        self.sdot_prev = np.zeros_like(self.s_int)
+        self.p_prev = p0.copy()
+        self.q_prev = np.zeros((n_ws, 2))
+        self.recorder = _Recorder.create(setup.n_steps, observe, train, p0)
+        self.sign = setup.direction
+        self.x_start = self._positions(0.0)
+        kz, mz, cz = _support_terms(setup.vertical_support)
+        self.kz = kz
+        self.lateral = _ImplicitSupports(
+            *_support_terms(setup.lateral_support), *(np.zeros((n_ws, 2)) for _ in range(3))
+        )
+        self.vertical = _ImplicitSupports(
+            kz, mz, cz, z_static.copy(), np.zeros((n_ws, 2)), np.zeros((n_ws, 2)), sign=-1.0
+        )
+        self.rigid = not math.isfinite(kz)
+
+    def _positions(self, t: float) -> NDArray:
+        start = self.setup.leading_axle_start_m
+        if self.sign > 0:
+            return start + self.v * t + self.offsets
+        return start - self.v * t - self.offsets
+
+    def load(self, integrator, t: float) -> NDArray:
+        """Steps 1–2: explicit predictions; the previous forces at the new positions."""
+        setup, dt = self.setup, integrator.dt
+        x = self.x = self._positions(t)
+        self.veh = zhai_predict(self.veh, dt)
+        # Maxwell relaxation times (≥ 5 ms) ≫ Δt: Euler suffices
+        self.s_int = self.s_int + dt * self.sdot_prev
+        self.alpha = (
+            np.ones(self.n_ws)
+            if self.rigid
+            else blend_weight(x, setup.fe_range_m[0], setup.fe_range_m[1], setup.blend_length_m)
+        )
+        rows = self.geometry.rows(x, weight=self.alpha)
+        self.rows = rows if self.sign > 0 else rows.mirrored()
+        return self.rows.scatter(-self.p_prev, self.q_prev, self.n)
+
+    def _irregularity(self):
+        """The rail irregularity under the wheels in the train's own frame."""
+        x = self.x
+        travelled = (x - self.x_start) * self.sign
+        z_irr, y_irr, _, dy_irr = _irregularity_at(self.setup, x, travelled)
+        if self.sign > 0:
+            return z_irr, y_irr, dy_irr
+        # turned by 180° about z: left ↔ right, y → −y; the slope along the travel keeps
+        # its sign (d(−y)/d(−x))
+        return z_irr[:, ::-1], -y_irr[:, ::-1], dy_irr[:, ::-1]
+
+    def contact(self, integrator, u0: NDArray, state: NewmarkState) -> NDArray:
+        """Steps 3–4: the contact forces; returns the structure's response to their change."""
+        rows, alpha, n_ws, c = self.rows, self.alpha, self.n_ws, integrator.c
+        a1, rigid, kz = c[1], self.rigid, self.kz
+        w0, y0 = rows.gather(u0)
+        _, yd0 = rows.newmark_velocity(u0, state, c)
+        comp = self.geometry.compliance(rows)  # (n_ws, 4, 4), α² included
+        # irregularity and wheel kinematics
+        z_irr, y_irr, dy_irr = self._irregularity()
+        qw, qwd, cp, cpd = _wheel_kinematics(self.veh, self.transfer, self.n_cars)
+        one_minus = self.one_minus = 1.0 - alpha[:, None]
+        p_prev, q_prev = self.p_prev, self.q_prev
+        series = (
+            np.zeros((n_ws, 2))
+            if rigid
+            else np.repeat(2.0 * alpha[:, None] * one_minus / kz, 2, axis=1)
+        )
+        self.zs_star, rail_z_fixed = _rail_vertical(
+            None if rigid else self.vertical, c, comp, p_prev, one_minus, alpha, w0 + z_irr
+        )
+        # 3. vertical contact forces
+        dp, delta = _vertical_contact(
+            p_prev, comp, series, rail_z_fixed, self.delta0, cp, self.g_hertz
+        )
+        # 4. lateral forces, explicit in the rail's lateral motion
+        self.ys_star, vs_star, c_dyn, series_y = _lateral_rail(
+            None if rigid else self.lateral, c, comp, q_prev, one_minus, alpha
+        )
+        y_base = (
+            one_minus * self.ys_star + y0 + y_irr - np.einsum("nab,nb->na", comp[:, 2:, :2], dp)
+        )
+        yd_base = one_minus * vs_star + yd0 + self.v * dy_irr
+        yaw_rel = qw[:, 4] - dy_irr.mean(axis=1)
+        forces = self.forces = _lateral_contact(
+            self.constants, delta, (y_base, yd_base), c_dyn, series_y, q_prev, qw, qwd, cpd,
+            yaw_rel, a1,
+        )  # fmt: skip
+        self.q_new = forces.lateral_on_rail_N
+        self.p = forces.normal_N
+        self.dq = self.q_new - q_prev
+        self.dp = self.p - p_prev
+        return self.geometry.response(rows, -self.dp, self.dq)
+
+    def finish(self, integrator, step: int, t: float, state: NewmarkState | None) -> None:
+        """Step 5 after the structure's update: supports, vehicle, checks and records
+        (``state``: the structure to record with this train, None: its forces only)."""
+        if not self.rigid:
+            c, dt = integrator.c, integrator.dt
+            self.vertical.update(c, dt, self.zs_star, self.one_minus, self.dp)
+            self.lateral.update(c, dt, self.ys_star, self.one_minus, self.dq)
+        qdd, sdot = _vehicle_rates(
+            self.train, self.system, self.veh, self.s_int, self.forces, self.transfer
+        )
+        self.veh.a = qdd
+        self.sdot_prev = sdot
+        p = self.p
+        self.p_prev, self.q_prev = p, self.q_new
+        if not (np.isfinite(p).all() and np.isfinite(qdd).all()):
+            raise NumericalError("non-finite response (check the time step)", time_s=t, step=step)
+        self.recorder.store(step, t, state, p, self.q_new, qdd)
+
+
 def simulate_full(
     integrator: StructuralNewmark,
     geometry: TrackGeometry,
     setup: FullRunSetup,
     progress: Callable[[int], None] | None = None,
 ) -> FullHistory:
-    """Integrate the coupled system (module docstring)."""
-    train = setup.train
-    system = build_vehicle_system(train)
-    n_cars = train.n_cars
-    n_ws = n_cars * 4
-    v = train.speed_m_per_s
+    """Integrate the coupled system of one train (module docstring)."""
+    return simulate_full_trains(integrator, [(geometry, setup)], progress)[0]
+
+
+def simulate_full_trains(
+    integrator: StructuralNewmark,
+    trains: list[tuple[TrackGeometry, FullRunSetup]],
+    progress: Callable[[int], None] | None = None,
+) -> list[FullHistory]:
+    """Integrate the coupled system of one or more trains, each on its track's contact
+    lines (module docstring); the first train's history holds the observed structure, the
+    others' their wheel forces and carbodies. Every setup shares ``n_steps`` and
+    ``observe``."""
+    first = trains[0][1]
     dt = integrator.dt
     n = integrator.n_dofs
-    a1 = integrator.c[1]
-    law = setup.law
-    offsets = np.asarray(train.axle_offsets_m, dtype=float).reshape(n_ws)
-    p0 = np.asarray(train.static_wheel_loads_N, dtype=float).reshape(n_ws, 2)
-    g_hertz = law.hertz_constant_m_per_N23
-    delta0 = g_hertz * p0 ** (2.0 / 3.0)
-    creep_ref = reference_constants(law, float(p0.mean()))
-    constants = law_constants(law, creep_ref, v)  # for the compiled wheel forces
-    transfer = contact_point_transfer(train)  # (2 sides, 3 xyz, 5 dofs)
-
-    veh, z_static = _static_start(train, system, setup, p0)
-    s_int = np.zeros((n_cars, system.n_internal_per_car))
-    sdot_prev = np.zeros_like(s_int)
+    loops = [
+        _TrainLoop(integrator, geo, setup, setup.observe if k == 0 else None)
+        for k, (geo, setup) in enumerate(trains)
+    ]
     state = NewmarkState(np.zeros(n), np.zeros(n), np.zeros(n))
-    p_prev = p0.copy()
-    q_prev = np.zeros((n_ws, 2))
-    recorder = _Recorder.create(setup.n_steps, setup.observe, train, p0)
-    x_start = setup.leading_axle_start_m + offsets
-    kz, mz, cz = _support_terms(setup.vertical_support)
-    lateral = _ImplicitSupports(
-        *_support_terms(setup.lateral_support), *(np.zeros((n_ws, 2)) for _ in range(3))
-    )
-    vertical = _ImplicitSupports(
-        kz, mz, cz, z_static.copy(), np.zeros((n_ws, 2)), np.zeros((n_ws, 2)), sign=-1.0
-    )
-    rigid = not math.isfinite(kz)
-
-    for step in range(1, setup.n_steps + 1):
+    for step in range(1, first.n_steps + 1):
         t = step * dt
-        x = setup.leading_axle_start_m + v * t + offsets
-        # 1. explicit predictions
-        veh = zhai_predict(veh, dt)
-        s_int = s_int + dt * sdot_prev  # Maxwell relaxation times (≥ 5 ms) ≫ Δt: Euler suffices
-        alpha = (
-            np.ones(n_ws)
-            if rigid
-            else blend_weight(x, setup.fe_range_m[0], setup.fe_range_m[1], setup.blend_length_m)
-        )
-        rows = geometry.rows(x, weight=alpha)
-        # 2. structure under the previous forces at the new positions
-        u0 = integrator.solve(integrator.history_load(state) + rows.scatter(-p_prev, q_prev, n))
-        w0, y0 = rows.gather(u0)
-        _, yd0 = rows.newmark_velocity(u0, state, integrator.c)
-        comp = geometry.compliance(rows)  # (n_ws, 4, 4), α² included
-        # irregularity and wheel kinematics
-        z_irr, y_irr, _, dy_irr = _irregularity_at(setup, x, x - x_start)
-        qw, qwd, cp, cpd = _wheel_kinematics(veh, transfer, n_cars)
-        one_minus = 1.0 - alpha[:, None]
-        series = (
-            np.zeros((n_ws, 2))
-            if rigid
-            else np.repeat(2.0 * alpha[:, None] * one_minus / kz, 2, axis=1)
-        )
-        zs_star, rail_z_fixed = _rail_vertical(
-            None if rigid else vertical, integrator.c, comp, p_prev, one_minus, alpha, w0 + z_irr
-        )
-        # 3. vertical contact forces
-        dp, delta = _vertical_contact(p_prev, comp, series, rail_z_fixed, delta0, cp, g_hertz)
-        # 4. lateral forces, explicit in the rail's lateral motion
-        ys_star, vs_star, c_dyn, series_y = _lateral_rail(
-            None if rigid else lateral, integrator.c, comp, q_prev, one_minus, alpha
-        )
-        y_base = one_minus * ys_star + y0 + y_irr - np.einsum("nab,nb->na", comp[:, 2:, :2], dp)
-        yd_base = one_minus * vs_star + yd0 + v * dy_irr
-        yaw_rel = qw[:, 4] - dy_irr.mean(axis=1)
-        forces = _lateral_contact(
-            constants, delta, (y_base, yd_base), c_dyn, series_y, q_prev, qw, qwd, cpd, yaw_rel, a1
-        )
-        q_new = forces.lateral_on_rail_N
-        p = forces.normal_N
-        dq = q_new - q_prev
-        dp = p - p_prev
-        # 5. exact structural update, Newmark, supports, vehicle
-        u_new = u0 + geometry.response(rows, -dp, dq)
+        # 1–2. explicit predictions; the structure under the previous forces (one solve)
+        load = integrator.history_load(state)
+        for loop in loops:
+            load = load + loop.load(integrator, t)
+        u0 = integrator.solve(load)
+        # 3–4. contact forces; 5. the exact structural update, Newmark, supports, vehicles
+        u_new = u0
+        for loop in loops:
+            u_new = u_new + loop.contact(integrator, u0, state)
         state = integrator.finish(state, u_new)
-        if not rigid:
-            vertical.update(integrator.c, dt, zs_star, one_minus, dp)
-            lateral.update(integrator.c, dt, ys_star, one_minus, dq)
-        qdd, sdot = _vehicle_rates(train, system, veh, s_int, forces, transfer)
-        veh.a = qdd
-        sdot_prev = sdot
-        p_prev, q_prev = p, q_new
-        if not (np.isfinite(p).all() and np.isfinite(qdd).all()):
-            raise NumericalError("non-finite response (check the time step)", time_s=t, step=step)
-        recorder.store(step, t, state, p, q_new, qdd)
+        for k, loop in enumerate(loops):
+            loop.finish(integrator, step, t, state if k == 0 else None)
         if progress is not None:
             progress(step)
     if not np.isfinite(state.u).all():
         raise NumericalError(
-            "non-finite structural state", time_s=setup.n_steps * dt, step=setup.n_steps
+            "non-finite structural state", time_s=first.n_steps * dt, step=first.n_steps
         )
-    return recorder.history()
+    return [loop.recorder.history() for loop in loops]

@@ -101,29 +101,40 @@ def check_irregularity(setup: Setup) -> None:
         )
     if not file:
         return
-    profile = read_profile(irr.file)
-    lo = plan.leading_axle_start_m + float(np.min(passage.axle_offsets_m))
-    hi = plan.leading_axle_start_m + plan.end_time_s * passage.speed_m_per_s
-    if profile.x_m[0] > lo or profile.x_m[-1] < hi:
-        raise InputError(
-            f"{irr.file}: the profile covers x = {profile.x_m[0]:g} … {profile.x_m[-1]:g} m; "
-            f"allowed: at least {lo:.6g} … {hi:.6g} m, the wheels' path in this run"
-        )
-    if profile.max_spacing_m > irr.min_wavelength_m / 4.0:
-        raise InputError(
-            f"{irr.file}: rows up to {profile.max_spacing_m:g} m apart; allowed: at most "
-            f"{irr.min_wavelength_m / 4.0:g} m, a quarter of irregularity.min_wavelength_m = "
-            f"{irr.min_wavelength_m:g} m (the shortest wave the run is to carry)"
-        )
+    passages = setup.passages or (passage,)
+    files = [(1, irr.file)]
+    if scenario.second_track is not None:
+        files.append((2, scenario.second_track.irregularity_file))
+    for track, file in files:
+        on = [p for p in passages if p.track == track]
+        if not on:
+            continue
+        profile = read_profile(file)
+        ends = [p.path_m(plan.end_time_s) for p in on]
+        lo, hi = min(e[0] for e in ends), max(e[1] for e in ends)
+        if profile.x_m[0] > lo or profile.x_m[-1] < hi:
+            raise InputError(
+                f"{file}: the profile covers x = {profile.x_m[0]:g} … {profile.x_m[-1]:g} m; "
+                f"allowed: at least {lo:.6g} … {hi:.6g} m, the wheels' path in this run"
+            )
+        if profile.max_spacing_m > irr.min_wavelength_m / 4.0:
+            raise InputError(
+                f"{file}: rows up to {profile.max_spacing_m:g} m apart; allowed: at most "
+                f"{irr.min_wavelength_m / 4.0:g} m, a quarter of irregularity.min_wavelength_m"
+                f" = {irr.min_wavelength_m:g} m (the shortest wave the run is to carry)"
+            )
 
 
 def _estimated_dofs(scenario: Scenario) -> int:
     """Structural DOFs from the scenario's geometry (the track builder's estimate)."""
     builder = TRACK_BUILDERS[scenario.track.model]
     bridge = scenario.bridge
-    return builder.estimate_dofs(
+    one = builder.estimate_dofs(
         scenario.track, bridge, deck_line(scenario), pier_node_count(bridge)
     )
+    # a second track repeats the track's share; the girders' and piers' (a few hundred DOFs)
+    # are counted twice, on the safe side
+    return one * len(scenario.track_offsets_m)
 
 
 def _structure_bytes(scenario: Scenario, n_dofs: int) -> float:
@@ -137,8 +148,9 @@ def estimate_run(setup: Setup) -> RunEstimate:
     scenario, entry, passage = setup.scenario, setup.train_model, setup.passage
     n_dofs = _estimated_dofs(scenario)
     n_observed = 10 * scenario.bridge.n_spans  # 2 mid-span rows and 8 bearing rows a span
-    n_wheels = 2 * passage.axle_offsets_m.size
-    n_cars = passage.n_cars if entry.records_cars else 1
+    passages = setup.passages or (passage,)
+    n_wheels = sum(2 * p.axle_offsets_m.size for p in passages)
+    n_cars = sum(p.n_cars if entry.records_cars else 1 for p in passages)
     n_recorded = 1 + 3 * n_observed + 2 * n_wheels + 4 * n_cars
     per_dof = _MATRIX_BYTES_PER_DOF + (_GREEN_BYTES_PER_DOF if entry.needs_compliance else 0.0)
     memory = (

@@ -31,6 +31,7 @@ from railbridge.modal.craig_bampton import craig_bampton
 from railbridge.params import scenario_from_dict
 from railbridge.params.scenario import Scenario
 from railbridge.results import assemble_result, validity_warnings
+from railbridge.solver.multi_train import joined_history, train_span_times, with_trains
 from railbridge.solver.passage import Passage
 from railbridge.solver.preflight import irregularity_path, preflight
 from railbridge.solver.setup import RunPlan
@@ -47,10 +48,37 @@ _PROGRESS_EVERY = 500
 
 def _irregularity(scenario: Scenario, plan: RunPlan, passage: Passage) -> IrregularitySample | None:
     """The seeded sample, profile file and defects under the whole train's path."""
-    x0, length = irregularity_path(plan, passage.axle_offsets_m, passage.speed_m_per_s)
-    return track_irregularity(
-        scenario.irregularity, seed=scenario.run.seed, x0_m=x0, length_m=length
-    )
+    return _track_irregularity(scenario, plan, (passage,), 1)
+
+
+def _track_irregularity(
+    scenario: Scenario, plan: RunPlan, passages: tuple[Passage, ...], track: int
+) -> IrregularitySample | None:
+    """Track ``track``'s irregularity under the paths of the trains that run on it (None:
+    smooth, or no train on it): track 1's from ``[irregularity]`` and ``run.seed``, track
+    2's with its own seed or profile file (:class:`~railbridge.params.scenario.
+    SecondTrackConfig`)."""
+    on = [p for p in passages if p.track == track]
+    if not on:
+        return None
+    if len(on) == 1 and on[0].direction > 0:  # one train towards +x: its own path
+        x0, length = irregularity_path(plan, on[0].axle_offsets_m, on[0].speed_m_per_s)
+    else:  # every train's path on it, with 5 m before and 15 m after as for one
+        ends = [p.path_m(plan.end_time_s) for p in on]
+        lo, hi = min(e[0] for e in ends), max(e[1] for e in ends)
+        x0, length = lo - 5.0, hi - lo + 20.0
+    config, seed = scenario.irregularity, scenario.run.seed
+    if track == 2:
+        second = scenario.second_track
+        config = config.model_copy(
+            update={
+                "file": second.irregularity_file,
+                "file_sha256": second.irregularity_file_sha256,
+                "defect": (),  # the defects lie on track 1
+            }
+        )
+        seed = second.irregularity_seed
+    return track_irregularity(config, seed=seed, x0_m=x0, length_m=length)
 
 
 def with_vehicle(scenario: Scenario, vehicle: Any) -> Scenario:
@@ -128,21 +156,26 @@ def run_scenario(
     if structure is None:
         structure = build_structure(scenario, setup.bearings)
     model, plan = setup.train_model, setup.plan
-    train = model.build(scenario, setup.passage, structure)
-    geometry = track_geometry(structure, scenario.track.rail)
-    matrices, observe, reduction = _structure_model(scenario, structure, geometry)
+    passages = setup.passages or (setup.passage,)
+    trains = [model.build(scenario, passage, structure) for passage in passages]
+    used = {passage.track for passage in passages}
+    geometries = [
+        track_geometry(structure, scenario.track.rail, k)
+        for k in range(1, len(scenario.track_offsets_m) + 1)
+    ]
+    matrices, observe, reduction = _structure_model(scenario, structure, geometries)
     if reduction is not None:
-        geometry = geometry.on_coordinates(reduction.boundary, reduction.n_dofs)
+        geometries = [g.on_coordinates(reduction.boundary, reduction.n_dofs) for g in geometries]
     integrator = StructuralNewmark(
         *matrices,
         scenario.run.time_step_s,
         dense_blocks=reduction.dense_blocks if reduction is not None else (),
     )
-    geometry.use_integrator(
-        integrator, _locality(structure, reduction) if reduction is not None else None
-    )
-    if model.needs_compliance:
-        geometry.ensure_green()
+    locality = _locality(structure, reduction) if reduction is not None else None
+    for k, geometry in enumerate(geometries, start=1):
+        geometry.use_integrator(integrator, locality)
+        if model.needs_compliance and k in used:
+            geometry.ensure_green()
 
     def report(step: int) -> None:
         if progress is not None and step % _PROGRESS_EVERY == 0:
@@ -151,18 +184,21 @@ def run_scenario(
     context = RunContext(
         scenario=scenario,
         integrator=integrator,
-        geometry=geometry,
+        geometries=tuple(geometries),
         observe=observe,
         fe_range_m=structure.full.wheel_range_m,
-        leading_axle_start_m=plan.leading_axle_start_m,
         n_steps=plan.n_steps,
-        irregularity=_irregularity(scenario, plan, setup.passage),
+        irregularities=tuple(
+            _track_irregularity(scenario, plan, passages, k) for k in range(1, len(geometries) + 1)
+        ),
         progress=report,
     )
     report(0)  # set-up done
-    history = model.simulate(train, context)
-    result = assemble_result(history, structure, scenario, plan.decimate)
+    histories = model.simulate(trains, context)
+    result = assemble_result(joined_history(histories), structure, scenario, plan.decimate)
     result = _with_passage_times(result, structure, setup.passage)
+    if len(passages) > 1:
+        result = with_trains(result, passages, histories, structure)
     not_produced = model.not_produced
     result = without_not_produced(result, scenario.train.model.value, not_produced)
     result.attrs.update(verdict_attrs(result, setup.track_builder.BALLASTED, not_produced))
@@ -174,13 +210,15 @@ def run_scenario(
     return result
 
 
-def _structure_model(scenario: Scenario, structure: Structure, geometry):
+def _structure_model(scenario: Scenario, structure: Structure, geometries):
     """The matrices the run integrates, its observation rows and the reduction (None for
     ``[run] structure = "full"``): with ``"reduced"`` the rails (every DOF a contact line
-    touches) stay, the rest goes into Craig–Bampton modes up to
-    ``run.reduced_cutoff_frequency_Hz`` plus the bearing dampers' shapes
-    (:func:`railbridge.modal.craig_bampton.craig_bampton`)."""
+    of ``geometries`` touches: one track's lines, or a list of every track's) stay, the
+    rest goes into Craig–Bampton modes up to ``run.reduced_cutoff_frequency_Hz`` plus the
+    bearing dampers' shapes (:func:`railbridge.modal.craig_bampton.craig_bampton`)."""
     full = (structure.mass, structure.damping, structure.stiffness)
+    if not isinstance(geometries, list | tuple):  # one track's lines
+        geometries = [geometries]
     choice = scenario.run.structure
     if choice == "auto":  # reduced on every bridge: each span is its own interior part
         choice = "reduced"
@@ -196,7 +234,9 @@ def _structure_model(scenario: Scenario, structure: Structure, geometry):
     kept = [structure.group_dofs(kind) for kind in (NodeKind.RAIL, NodeKind.PIER)]
     reduction = craig_bampton(
         *full,
-        boundary=np.unique(np.concatenate([geometry.contact_dofs(), *track_bodies, *kept])),
+        boundary=np.unique(
+            np.concatenate([*(g.contact_dofs() for g in geometries), *track_bodies, *kept])
+        ),
         cutoff_Hz=scenario.run.reduced_cutoff_frequency_Hz,
         damper_rows=structure.bearing_relative,
     )
@@ -220,19 +260,17 @@ def _with_passage_times(ds: xr.Dataset, structure: Structure, passage: Passage) 
     """Add when the leading axle enters and the last axle leaves each span (girder ends), so
     histories can be aligned with other tools or measurements."""
     geo = structure.full.geometry
-    v = passage.speed_m_per_s
-    last = float(np.min(passage.axle_offsets_m))
-    entry = (np.asarray(geo.girder_start_m) - passage.start_m) / v
-    leave = (np.asarray(geo.girder_end_m) - passage.start_m - last) / v
+    entry, leave = train_span_times(passage, geo.girder_start_m, geo.girder_end_m)
+    ends = ("start", "end") if passage.direction > 0 else ("end", "start")
     ds["span_entry_time"] = xr.DataArray(
         entry,
         dims=("span",),
-        attrs={"units": "s", "long_name": "time the leading axle reaches the girder's start"},
+        attrs={"units": "s", "long_name": f"time the leading axle reaches the girder's {ends[0]}"},
     )
     ds["span_exit_time"] = xr.DataArray(
         leave,
         dims=("span",),
-        attrs={"units": "s", "long_name": "time the last axle leaves the girder's end"},
+        attrs={"units": "s", "long_name": f"time the last axle leaves the girder's {ends[1]}"},
     )
     ds.attrs["leading_axle_start_m"] = passage.start_m
     return ds

@@ -23,10 +23,12 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numpy as np
+
 from railbridge.bearing import BearingSet, bearing_set
 from railbridge.bridge.girder import span_geometry
 from railbridge.errors import InputError
-from railbridge.params.scenario import Scenario
+from railbridge.params.scenario import Scenario, TrainConfig
 from railbridge.params.vehicle_schema import VehicleKind
 from railbridge.solver.passage import Consist, Passage
 from railbridge.solver.trains import TRAIN_MODELS, TrainModelEntry
@@ -58,6 +60,13 @@ class Setup:
     passage: Passage
     bearings: BearingSet
     plan: RunPlan
+    #: every train's passage, train 1 (``passage``) first, then the ``[[trains]]`` entries
+    passages: tuple[Passage, ...] = ()
+
+    @property
+    def n_tracks(self) -> int:
+        """Tracks on the deck (1, or 2 with ``[second_track]``)."""
+        return len(self.scenario.track_offsets_m)
 
 
 def deck_line(scenario: Scenario) -> DeckLine:
@@ -75,20 +84,27 @@ def _shown(vehicle) -> str:
     return vehicle if isinstance(vehicle, str) else vehicle.name
 
 
-def _check_kinds(scenario: Scenario, entry: TrainModelEntry) -> None:
-    """Refuse a vehicle whose kind the train model cannot run (one line, exit status 2)."""
-    cfg = scenario.train
+def _check_kinds(
+    scenario: Scenario,
+    entry: TrainModelEntry,
+    cfg: TrainConfig | None = None,
+    where: str = "[train]",
+) -> None:
+    """Refuse a vehicle whose kind the train model cannot run (one line, exit status 2);
+    ``cfg`` is the train's record (default: ``[train]``), ``where`` names it."""
+    cfg = scenario.train if cfg is None else cfg
+    cars = "[[train.cars]]" if where == "[train]" else f"{where} [[trains.cars]]"
     for k, car in enumerate(cfg.cars):
         car_kind = vehicle_kind(car.vehicle)
         if car_kind is not VehicleKind.FULL:
             raise InputError(
-                f"[[train.cars]] entry {k + 1}: vehicle {_shown(car.vehicle)!r} has kind = "
+                f"{cars} entry {k + 1}: vehicle {_shown(car.vehicle)!r} has kind = "
                 f"{getattr(car_kind, 'value', None)!r}; allowed: full vehicles (a formation is "
                 "a train of 35-DOF cars)"
             )
     if cfg.cars and not entry.formations:
         allowed = " or ".join(repr(m.value) for m, e in TRAIN_MODELS.items() if e.formations)
-        raise InputError(f"[[train.cars]] needs train.model = {allowed}")
+        raise InputError(f"{cars} needs train.model = {allowed}")
     kinds = entry.vehicle_kinds
     kind = vehicle_kind(cfg.vehicle)
     if kind in kinds:
@@ -96,24 +112,28 @@ def _check_kinds(scenario: Scenario, entry: TrainModelEntry) -> None:
     if isinstance(cfg.vehicle, str):
         allowed = [n for n, k in LIBRARY_NAMES.items() if k in kinds]
         raise InputError(
-            f"[train] vehicle = {cfg.vehicle!r} is not a vehicle of train.model = "
+            f"{where} vehicle = {cfg.vehicle!r} is not a vehicle of train.model = "
             f"{cfg.model.value!r}; allowed: {', '.join(allowed)}, or a vehicle file"
         )
     raise InputError(
-        f"[train] vehicle {cfg.vehicle.name!r} has kind = {kind.value!r}, which train.model = "
+        f"{where} vehicle {cfg.vehicle.name!r} has kind = {kind.value!r}, which train.model = "
         f"{cfg.model.value!r} cannot run; allowed: kind = "
         f"{' or '.join(repr(k.value) for k in kinds)}"
     )
 
 
-def _consist(scenario: Scenario, entry: TrainModelEntry) -> Consist:
-    """The train model's consist; a vehicle object's own refusal becomes one input line
-    (the car length must exceed the car's axle span, a formation shares one wheel
+def _consist(scenario: Scenario, entry: TrainModelEntry, k: int = 0) -> Consist:
+    """Train ``k``'s consist by the train model; a vehicle object's own refusal becomes one
+    input line (the car length must exceed the car's axle span, a formation shares one wheel
     geometry, a wheelset CoG sits at the wheel radius, …)."""
+    cfg = train_config(scenario, k)
+    if k > 0:
+        _check_kinds(scenario, entry, cfg, f"[[trains]] entry {k}")
     try:
-        return entry.consist(scenario.train)
+        return entry.consist(cfg)
     except ValueError as exc:
-        raise InputError(f"[train] vehicle {_shown(scenario.train.vehicle)!r}: {exc}") from None
+        where = "[train]" if k == 0 else f"[[trains]] entry {k}:"
+        raise InputError(f"{where} vehicle {_shown(cfg.vehicle)!r}: {exc}") from None
 
 
 def plan_passage(
@@ -126,18 +146,163 @@ def plan_passage(
     fe_start = track.wheel_start_m(scenario.track, deck)
     if fe_start is not None:
         start = min(start, fe_start)
+    travel = deck.bridge_end_m + (-float(consist.axle_offsets_m.min())) - start
+    if cfg.direction_sign < 0:  # the mirror image: its lead-in beyond the bridge end
+        start = deck.bridge_end_m + (deck.bridge_start_m - start)
     passage = Passage(
         consist=consist,
         speed_m_per_s=v,
         car_length_m=cfg.car_length_m,
         n_cars=cfg.n_cars,
         start_m=start,
-        travel_m=deck.bridge_end_m + (-float(consist.axle_offsets_m.min())) - start,
+        travel_m=travel,
+        direction=cfg.direction_sign,
+        track=cfg.track_number,
     )
     end = passage.travel_m / v + run.run_out_time_s
     n_steps = math.ceil(end / run.time_step_s)
     decimate = max(1, round(run.output_interval_s / run.time_step_s))
     return passage, RunPlan(start, n_steps * run.time_step_s, n_steps, decimate)
+
+
+def train_config(scenario: Scenario, k: int) -> TrainConfig:
+    """Train ``k``'s record as a ``[train]`` (0: train 1 itself; k ≥ 1: ``trains[k]`` with
+    the model and the wheel–rail contact keys of ``[train]``)."""
+    if k == 0:
+        return scenario.train
+    entry = scenario.trains[k - 1]
+    return scenario.train.model_copy(
+        update={
+            "vehicle": entry.vehicle,
+            "n_cars": entry.n_cars,
+            "speed_km_per_h": entry.speed_km_per_h,
+            "car_length_m": entry.car_length_m,
+            "cars": entry.cars,
+        }
+    )
+
+
+def _clear_zone(scenario: Scenario, track: type[TrackBuilder], deck: DeckLine):
+    """(lo, hi): at t = 0 every train stands off this x range (the FE rails, or the bridge
+    on ``track.model = "none"``), a +x train before ``lo``, a −x train beyond ``hi``."""
+    lo = track.wheel_start_m(scenario.track, deck)
+    if lo is None:
+        return deck.bridge_start_m, deck.bridge_end_m
+    return lo, deck.bridge_end_m + (deck.bridge_start_m - lo)  # the FE approach is symmetric
+
+
+def _further_starts(scenario: Scenario, first: Passage, consists, deck: DeckLine, zone):
+    """x of each further train's leading axle at t = 0 and train 1's (module docstring of
+    :func:`plan_trains`)."""
+    s1, v1, d1 = first.start_m, first.speed_m_per_s, first.direction
+    starts = []
+    for k, (entry, _) in enumerate(zip(scenario.trains, consists, strict=True)):
+        key = f"[[trains]] entry {k + 1}"
+        d, v = entry.direction.sign, entry.speed_m_per_s
+        if entry.start_m is not None:
+            starts.append(entry.start_m)
+        elif entry.meet_at_m is not None:
+            if not deck.bridge_start_m <= entry.meet_at_m <= deck.bridge_end_m:
+                raise InputError(
+                    f"{key}: meet_at_m = {entry.meet_at_m:g} is off the bridge; allowed: "
+                    f"{deck.bridge_start_m:g} <= meet_at_m <= {deck.bridge_end_m:g}"
+                )
+            if entry.track == first.track:
+                raise InputError(
+                    f"{key}: meet_at_m with track = {entry.track}, train 1's: trains on one "
+                    "track cannot meet; allowed: meet_at_m for a train on the other track"
+                )
+            t_meet = d1 * (entry.meet_at_m - s1) / v1  # train 1's front reaches the point
+            starts.append(entry.meet_at_m - d * v * t_meet)
+        else:  # its lead-in before the end it enters by, as train 1's
+            starts.append(s1 if d == d1 else deck.bridge_end_m + (deck.bridge_start_m - s1))
+    starts = np.array([s1, *starts])
+    signs = np.array([d1, *(e.direction.sign for e in scenario.trains)])
+    speeds = np.array([v1, *(e.speed_m_per_s for e in scenario.trains)])
+    lo, hi = zone
+    late = np.where(signs > 0, (starts - lo) / speeds, (hi - starts) / speeds)  # > 0: on it
+    if late.max() > 1e-12:
+        fixed = [k for k, e in enumerate(scenario.trains) if e.start_m is not None]
+        if fixed:
+            k = int(np.argmax(late))
+            raise InputError(
+                f"[[trains]] entry {k}: start_m = {starts[k]:g} puts its leading axle on the "
+                f"{'FE track' if hi > deck.bridge_end_m else 'bridge'} at t = 0; allowed: "
+                f"start_m <= {lo:g} (direction '+x') or >= {hi:g} ('-x')"
+            )
+        # a meeting the trains cannot reach from clear starts: start them all earlier
+        starts = starts - signs * speeds * late.max()
+    return starts
+
+
+def _check_same_track(scenario: Scenario, passages, end_s: float) -> None:
+    """Trains on one track run one way and never overlap (checked at t = 0 and at the end:
+    their gaps change linearly in time)."""
+    for i, a in enumerate(passages):
+        for j in range(i + 1, len(passages)):
+            b = passages[j]
+            if a.track != b.track:
+                continue
+            name = f"trains {i + 1} and {j + 1} on track {a.track}"
+            if a.direction != b.direction:
+                raise InputError(
+                    f"{name} run towards each other; allowed: one direction on one track"
+                )
+            for t in (0.0, end_s):
+                ea, eb = a.path_at(t), b.path_at(t)
+                if ea[0] < eb[1] and eb[0] < ea[1]:
+                    raise InputError(
+                        f"{name} overlap at t = {t:g} s (x = {max(ea[0], eb[0]):.4g} … "
+                        f"{min(ea[1], eb[1]):.4g} m); allowed: start_m that keeps them apart"
+                    )
+
+
+def plan_trains(
+    scenario: Scenario, first: Passage, plan: RunPlan, consists, track, deck: DeckLine
+) -> tuple[tuple[Passage, ...], RunPlan]:
+    """Every train's passage and the plan that covers them all.
+
+    A further train starts at its ``start_m``; or where it must stand at t = 0 for its
+    leading axle to meet train 1's at ``meet_at_m`` (speeds constant); or, with neither,
+    ``run.lead_in_length_m`` before the bridge end it enters by. At t = 0 every train
+    stands clear of the FE rails (a +x train before them, a −x train beyond them); a
+    meeting that needs a train on them then starts all trains earlier by the same time.
+    The run lasts until the last train's last axle has left the bridge, plus
+    ``run.run_out_time_s``.
+    """
+    if not scenario.trains:
+        return (first,), plan
+
+    zone = _clear_zone(scenario, track, deck)
+    starts = _further_starts(scenario, first, consists, deck, zone)
+    entries = [None, *scenario.trains]
+    passages = []
+    all_consists = [first.consist, *consists]
+    for k, (entry, consist, start) in enumerate(zip(entries, all_consists, starts, strict=True)):
+        cfg = train_config(scenario, k)
+        d = first.direction if entry is None else entry.direction.sign
+        length = -float(consist.axle_offsets_m.min())
+        travel = (
+            deck.bridge_end_m + length - start if d > 0 else start + length - deck.bridge_start_m
+        )
+        passages.append(
+            Passage(
+                consist=consist,
+                speed_m_per_s=cfg.speed_m_per_s,
+                car_length_m=cfg.car_length_m,
+                n_cars=cfg.n_cars,
+                start_m=float(start),
+                travel_m=float(travel),
+                direction=d,
+                track=first.track if entry is None else entry.track,
+            )
+        )
+    run = scenario.run
+    end = max(p.travel_m / p.speed_m_per_s for p in passages) + run.run_out_time_s
+    n_steps = math.ceil(end / run.time_step_s)
+    plan = RunPlan(passages[0].start_m, n_steps * run.time_step_s, n_steps, plan.decimate)
+    _check_same_track(scenario, passages, plan.end_time_s)
+    return tuple(passages), plan
 
 
 def resolve(scenario: Scenario) -> Setup:
@@ -154,6 +319,9 @@ def resolve(scenario: Scenario) -> Setup:
     track = TRACK_BUILDERS[scenario.track.model]
     deck = deck_line(scenario)
     passage, plan = plan_passage(scenario, consist, track, deck)
+    further = [_consist(scenario, entry, k) for k in range(1, len(scenario.trains) + 1)]
+    passages, plan = plan_trains(scenario, passage, plan, further, track, deck)
+    passage = passages[0]
     bearings = bearing_set(
         scenario.bearings,
         scenario.bridge,
@@ -161,4 +329,4 @@ def resolve(scenario: Scenario) -> Setup:
         passage.speed_m_per_s,
         passage.car_length_m,
     )
-    return Setup(scenario, entry, track, deck, passage, bearings, plan)
+    return Setup(scenario, entry, track, deck, passage, bearings, plan, passages)

@@ -28,7 +28,7 @@ from railbridge.solver.zhai import ZhaiState, zhai_predict
 from railbridge.structure.track_lines import TrackGeometry
 from railbridge.vehicle.static import GRAVITY_M_PER_S2
 
-__all__ = ["SimpleHistory", "simulate_simple"]
+__all__ = ["SimpleHistory", "SimpleTrain", "simulate_simple", "simulate_simple_trains"]
 
 
 @dataclass(frozen=True)
@@ -42,6 +42,22 @@ class SimpleHistory:
     contact_force_N: NDArray  # (n_t, n_axles), downward on the track
     vehicle_displacement_m: NDArray  # (n_t, n_axles), sprung masses (zeros for forces)
     vehicle_acceleration_m_per_s2: NDArray
+
+
+@dataclass(frozen=True)
+class SimpleTrain:
+    """One train of simple vehicles: its track's contact lines, axle offsets behind the
+    leading axle, the leading axle's x at t = 0, its velocity along x (negative: towards
+    −x), and either its axle loads or its sprung masses (mass, stiffness, damping)."""
+
+    geometry: TrackGeometry
+    axle_offsets_m: NDArray
+    front_start_m: float
+    velocity_m_per_s: float
+    axle_loads_N: NDArray | None = None
+    sprung_mass_kg: NDArray | None = None
+    stiffness_N_per_m: NDArray | None = None
+    damping_N_s_per_m: NDArray | None = None
 
 
 def simulate_simple(
@@ -65,76 +81,128 @@ def simulate_simple(
     their displacement, velocity and acceleration are recorded at every step.
     ``progress(step)`` is called after every step.
     """
-    sprung = sprung_mass_kg is not None
-    offsets = np.asarray(axle_offsets_m, dtype=float)
-    n_ax = offsets.size
-    if sprung:
-        mass = np.broadcast_to(np.asarray(sprung_mass_kg, float), (n_ax,))
-        k = np.broadcast_to(np.asarray(stiffness_N_per_m, float), (n_ax,))
-        c = np.broadcast_to(np.asarray(damping_N_s_per_m, float), (n_ax,))
-        p_static = mass * GRAVITY_M_PER_S2
-    else:
-        p_static = np.broadcast_to(np.asarray(axle_loads_N, float), (n_ax,))
-    dt = integrator.dt
-    n = integrator.n_dofs
-    a1 = integrator.c[1]
-    state = NewmarkState(np.zeros(n), np.zeros(n), np.zeros(n))
-    veh = ZhaiState(np.zeros(n_ax), np.zeros(n_ax), np.zeros(n_ax))  # from static equilibrium
-    p_prev = p_static.copy()
+    train = SimpleTrain(
+        geometry,
+        axle_offsets_m,
+        front_start_m,
+        speed_m_per_s,
+        axle_loads_N,
+        sprung_mass_kg,
+        stiffness_N_per_m,
+        damping_N_s_per_m,
+    )
+    return simulate_simple_trains(integrator, [train], n_steps, observe, progress)[0]
 
-    n_rec = n_steps + 1
-    obs = observation_rows(observe, n)
-    rec_u = np.zeros((n_rec, obs.shape[0]))
-    rec_v = np.zeros((n_rec, obs.shape[0]))
-    rec_a = np.zeros((n_rec, obs.shape[0]))
-    rec_p = np.zeros((n_rec, n_ax))
-    rec_y = np.zeros((n_rec, n_ax))
-    rec_ya = np.zeros((n_rec, n_ax))
-    rec_p[0] = p_static
-    times = np.zeros(n_rec)
 
-    half = np.full((n_ax, 2), 0.5)
-    zeros = np.zeros((n_ax, 2))
-    for step in range(1, n_steps + 1):
-        t = step * dt
-        x = front_start_m + speed_m_per_s * t + offsets
-        rows = geometry.rows(x)
-        history = integrator.history_load(state)
-        # previous forces at the new positions; the load on the structure is downward
-        u0 = integrator.solve(history + rows.scatter(-half * p_prev[:, None], zeros, n))
+class _SimpleLoop:
+    """One train's share of the simple-vehicle step (module docstring)."""
+
+    def __init__(self, train: SimpleTrain, n_rec: int):
+        self.train = train
+        self.sprung = train.sprung_mass_kg is not None
+        self.offsets = np.asarray(train.axle_offsets_m, dtype=float)
+        n_ax = self.offsets.size
+        if self.sprung:
+            self.mass = np.broadcast_to(np.asarray(train.sprung_mass_kg, float), (n_ax,))
+            self.k = np.broadcast_to(np.asarray(train.stiffness_N_per_m, float), (n_ax,))
+            self.c = np.broadcast_to(np.asarray(train.damping_N_s_per_m, float), (n_ax,))
+            self.p_static = self.mass * GRAVITY_M_PER_S2
+        else:
+            self.p_static = np.broadcast_to(np.asarray(train.axle_loads_N, float), (n_ax,))
+        # from static equilibrium
+        self.veh = ZhaiState(np.zeros(n_ax), np.zeros(n_ax), np.zeros(n_ax))
+        self.p_prev = self.p_static.copy()
+        self.rec_p = np.zeros((n_rec, n_ax))
+        self.rec_y = np.zeros((n_rec, n_ax))
+        self.rec_ya = np.zeros((n_rec, n_ax))
+        self.rec_p[0] = self.p_static
+        self.half = np.full((n_ax, 2), 0.5)
+        self.zeros = np.zeros((n_ax, 2))
+
+    def load(self, t: float, n: int) -> NDArray:
+        """The previous forces at the new positions; the load on the structure is downward."""
+        tr = self.train
+        x = tr.front_start_m + tr.velocity_m_per_s * t + self.offsets * np.sign(tr.velocity_m_per_s)
+        self.rows = tr.geometry.rows(x)
+        return self.rows.scatter(-self.half * self.p_prev[:, None], self.zeros, n)
+
+    def contact(self, integrator, u0: NDArray, state: NewmarkState) -> NDArray:
+        """The axles' forces at t_{n+1}; the structure's response to their change."""
+        rows, geometry = self.rows, self.train.geometry
         w_sides, _ = rows.gather(u0)
         wd_sides, _ = rows.newmark_velocity(u0, state, integrator.c)
         w0, wd0 = w_sides.mean(axis=1), wd_sides.mean(axis=1)
-        if sprung:
-            veh = zhai_predict(veh, dt)
+        if self.sprung:
+            k, c, a1 = self.k, self.c, integrator.c[1]
+            self.veh = zhai_predict(self.veh, integrator.dt)
             # mean deflection of both contact points per unit axle force, split half/half
             comp = geometry.compliance(rows)[:, :2, :2].sum(axis=(1, 2)) * 0.25
             # P = Mg + k (w − y) + c (ẇ − ẏ), w = w0 − A ΔP, ẇ = ẇ0 − a1 A ΔP (Newmark);
             # axles ≥ 2.5 m apart are uncoupled in A (track_lines docstring)
             stiff = k + a1 * c
-            rhs = p_static + k * (w0 - veh.x) + c * (wd0 - veh.v) - p_prev
+            rhs = self.p_static + k * (w0 - self.veh.x) + c * (wd0 - self.veh.v) - self.p_prev
             dp = rhs / (1.0 + stiff * comp)
-            p_new = p_prev + dp
+            self.p_new = self.p_prev + dp
         else:
-            p_new = p_static
-            dp = p_new - p_prev
-        u_new = u0 + geometry.response(rows, -half * dp[:, None], zeros)
-        state = integrator.finish(state, u_new)
-        if sprung:
+            self.p_new = self.p_static
+            dp = self.p_new - self.p_prev
+        return geometry.response(rows, -self.half * dp[:, None], self.zeros)
+
+    def finish(self, step: int, t: float) -> None:
+        if self.sprung:
             # the vehicle feels the spring force: M ÿ = P − M g (P on the track = −force on M)
-            veh.a = (p_new - p_static) / mass
-        p_prev = p_new
-        if not np.isfinite(u_new).all() or not np.isfinite(p_new).all():
+            self.veh.a = (self.p_new - self.p_static) / self.mass
+        self.p_prev = self.p_new
+        if not np.isfinite(self.p_new).all():
             raise NumericalError(
                 "non-finite response in the simple-vehicle run", time_s=t, step=step
             )
+        self.rec_p[step] = self.p_new
+        self.rec_y[step] = self.veh.x
+        self.rec_ya[step] = self.veh.a
+
+
+def simulate_simple_trains(
+    integrator: StructuralNewmark,
+    trains: list[SimpleTrain],
+    n_steps: int,
+    observe: NDArray | sp.sparray,
+    progress: Callable[[int], None] | None = None,
+) -> list[SimpleHistory]:
+    """Run one or more trains of simple vehicles together (:func:`simulate_simple`); one
+    history per train, each with the observed structure."""
+    dt = integrator.dt
+    n = integrator.n_dofs
+    state = NewmarkState(np.zeros(n), np.zeros(n), np.zeros(n))
+    n_rec = n_steps + 1
+    obs = observation_rows(observe, n)
+    rec_u = np.zeros((n_rec, obs.shape[0]))
+    rec_v = np.zeros((n_rec, obs.shape[0]))
+    rec_a = np.zeros((n_rec, obs.shape[0]))
+    times = np.zeros(n_rec)
+    loops = [_SimpleLoop(train, n_rec) for train in trains]
+    for step in range(1, n_steps + 1):
+        t = step * dt
+        history = integrator.history_load(state)
+        for loop in loops:
+            history = history + loop.load(t, n)
+        u0 = integrator.solve(history)
+        u_new = u0
+        for loop in loops:
+            u_new = u_new + loop.contact(integrator, u0, state)
+        state = integrator.finish(state, u_new)
+        if not np.isfinite(u_new).all():
+            raise NumericalError(
+                "non-finite response in the simple-vehicle run", time_s=t, step=step
+            )
+        for loop in loops:
+            loop.finish(step, t)
         times[step] = t
         rec_u[step] = obs @ state.u
         rec_v[step] = obs @ state.v
         rec_a[step] = obs @ state.a
-        rec_p[step] = p_new
-        rec_y[step] = veh.x
-        rec_ya[step] = veh.a
         if progress is not None:
             progress(step)
-    return SimpleHistory(times, rec_u, rec_v, rec_a, rec_p, rec_y, rec_ya)
+    return [
+        SimpleHistory(times, rec_u, rec_v, rec_a, lp.rec_p, lp.rec_y, lp.rec_ya) for lp in loops
+    ]

@@ -12,8 +12,9 @@ and, for the run,
 
 * ``build(scenario, passage, structure) -> TrainPart``: what the model needs on the built
   structure (the full model's wheel–rail law and reduced-track supports);
-* ``simulate(part, context) -> RunHistory``: the time integration, returning the one history
-  record every model shares (:class:`railbridge.results.RunHistory`).
+* ``simulate(parts, context) -> [RunHistory, …]``: the time integration of every train of
+  the run together, returning per train the one history record every model shares
+  (:class:`railbridge.results.RunHistory`).
 
 Adding a train model is one entry here and its kernel; preflight and resolve loop over the
 entry, they do not branch on the model.
@@ -38,9 +39,9 @@ from railbridge.irregularity.samples import IrregularitySample
 from railbridge.params.scenario import Scenario, TrainConfig, TrainModel
 from railbridge.params.vehicle_schema import VehicleKind
 from railbridge.results import RunHistory
-from railbridge.solver.full_run import FullRunSetup, simulate_full
+from railbridge.solver.full_run import FullRunSetup, simulate_full_trains
 from railbridge.solver.passage import Consist, Passage
-from railbridge.solver.simple_run import simulate_simple
+from railbridge.solver.simple_run import SimpleTrain, simulate_simple_trains
 from railbridge.solver.structural import StructuralNewmark
 from railbridge.structure.model import Structure
 from railbridge.structure.track_lines import TrackGeometry
@@ -93,17 +94,30 @@ class TrainPart:
 
 @dataclass(frozen=True)
 class RunContext:
-    """What every simulate function gets besides its train."""
+    """What every simulate function gets besides its trains.
+
+    ``geometries`` and ``irregularities`` hold one entry per track (track 1 first); a
+    train runs on the entry of its passage's ``track`` (None: a track no train runs on).
+    """
 
     scenario: Scenario
     integrator: StructuralNewmark
-    geometry: TrackGeometry
+    geometries: tuple[TrackGeometry | None, ...]
     observe: sp.csr_array  # observation rows (Structure.observation_rows)
     fe_range_m: tuple[float, float]  # where wheels run on the FE rails
-    leading_axle_start_m: float
     n_steps: int
-    irregularity: IrregularitySample | None
+    irregularities: tuple[IrregularitySample | None, ...]
     progress: Callable[[int], None] | None
+
+    @property
+    def geometry(self) -> TrackGeometry:
+        """Track 1's contact lines."""
+        return self.geometries[0]
+
+    def track_of(self, part: TrainPart) -> tuple[TrackGeometry, IrregularitySample | None]:
+        """The contact lines and the irregularity of the track ``part`` runs on."""
+        k = part.passage.track - 1
+        return self.geometries[k], self.irregularities[k]
 
 
 @dataclass(frozen=True)
@@ -114,7 +128,8 @@ class TrainModelEntry:
     consist: Callable[[TrainConfig], Consist]
     check_time_step: Callable[[Scenario, Passage, type[TrackBuilder]], None]
     build: Callable[[Scenario, Passage, Structure], TrainPart]
-    simulate: Callable[[TrainPart, RunContext], RunHistory]
+    #: all trains of the run together, one history each (the structure in every one)
+    simulate: Callable[[list[TrainPart], RunContext], list[RunHistory]]
     #: the model's contact forces depend on the track's local compliance, so it needs the
     #: Green's functions (moving forces do not: their loads never change)
     needs_compliance: bool = True
@@ -232,35 +247,48 @@ def _build_full(scenario: Scenario, passage: Passage, structure: Structure) -> T
     return TrainPart(passage, law, supports)
 
 
-def _simulate_full(part: TrainPart, ctx: RunContext) -> RunHistory:
+def _full_setup(part: TrainPart, ctx: RunContext) -> FullRunSetup:
     train, supports = part.vehicle, part.supports
-    setup = FullRunSetup(
+    _, irregularity = ctx.track_of(part)
+    return FullRunSetup(
         train=train,
         law=part.law,
         vertical_support=supports[0] if supports else None,
         lateral_support=supports[1] if supports else None,
         fe_range_m=ctx.fe_range_m,
         blend_length_m=ctx.scenario.track.fe_blend_length_m,
-        irregularity=ctx.irregularity,
+        irregularity=irregularity,
         irregularity_ramp_m=IRREGULARITY_RAMP_M,
-        leading_axle_start_m=ctx.leading_axle_start_m,
+        leading_axle_start_m=part.passage.start_m,
         n_steps=ctx.n_steps,
         observe=ctx.observe,
+        direction=part.passage.direction,
     )
-    hist = simulate_full(ctx.integrator, ctx.geometry, setup, ctx.progress)
-    n_t = hist.time_s.size
-    return RunHistory(
-        time_s=hist.time_s,
-        observed_displacement=hist.structure_displacement,
-        observed_velocity=hist.structure_velocity,
-        observed_acceleration=hist.structure_acceleration,
-        wheel_vertical_force_N=hist.vertical_force_N.reshape(n_t, -1),
-        wheel_lateral_force_N=hist.lateral_force_N.reshape(n_t, -1),
-        static_wheel_load_N=np.asarray(train.static_wheel_loads_N, dtype=float).reshape(-1),
-        wheel_labels=tuple(train.wheel_labels),
-        carbody_vertical_acceleration=hist.carbody_vertical_acceleration,
-        carbody_lateral_acceleration=hist.carbody_lateral_acceleration,
-    )
+
+
+def _simulate_full(parts: list[TrainPart], ctx: RunContext) -> list[RunHistory]:
+    trains = [(ctx.track_of(part)[0], _full_setup(part, ctx)) for part in parts]
+    hists = simulate_full_trains(ctx.integrator, trains, ctx.progress)
+    out = []
+    for part, hist in zip(parts, hists, strict=True):
+        train = part.vehicle
+        n_t = hist.time_s.size
+        first = hists[0]  # the observed structure is the first train's record
+        out.append(
+            RunHistory(
+                time_s=hist.time_s,
+                observed_displacement=first.structure_displacement,
+                observed_velocity=first.structure_velocity,
+                observed_acceleration=first.structure_acceleration,
+                wheel_vertical_force_N=hist.vertical_force_N.reshape(n_t, -1),
+                wheel_lateral_force_N=hist.lateral_force_N.reshape(n_t, -1),
+                static_wheel_load_N=np.asarray(train.static_wheel_loads_N, dtype=float).reshape(-1),
+                wheel_labels=tuple(train.wheel_labels),
+                carbody_vertical_acceleration=hist.carbody_vertical_acceleration,
+                carbody_lateral_acceleration=hist.carbody_lateral_acceleration,
+            )
+        )
+    return out
 
 
 # ---- simplified vehicles: each axle as two wheels carrying half its force
@@ -337,62 +365,73 @@ def _build_simple(scenario: Scenario, passage: Passage, structure: Structure) ->
     return TrainPart(passage)
 
 
-def _simple_history(part: TrainPart, ctx: RunContext, loads: NDArray, carbody, **kw):
-    """Run the simple-vehicle kernel; each axle is two wheels carrying half its force.
+def _simple_histories(parts: list[TrainPart], ctx: RunContext, specs) -> list[RunHistory]:
+    """Run the simple-vehicle kernel on every train; each axle is two wheels carrying half
+    its force.
 
-    ``carbody(acceleration)`` maps the kernel's (n_t, n_axles) vehicle accelerations to the
-    (n_t, n_cars, 3) carbody record (front, rear, CoG); ``kw`` are the kernel's load arguments.
+    ``specs`` per part: ``(loads, carbody, kw)``, with ``carbody(acceleration)`` mapping the
+    kernel's (n_t, n_axles) vehicle accelerations to the (n_t, n_cars, 3) carbody record
+    (front, rear, CoG) and ``kw`` the kernel's load arguments.
     """
-    offsets = part.axle_offsets_m
-    hist = simulate_simple(
-        ctx.integrator,
-        ctx.geometry,
-        axle_offsets_m=offsets,
-        speed_m_per_s=part.passage.speed_m_per_s,
-        front_start_m=ctx.leading_axle_start_m,
-        n_steps=ctx.n_steps,
-        observe=ctx.observe,
-        progress=ctx.progress,
-        **kw,
-    )
-    p_wheels = np.repeat(hist.contact_force_N, 2, axis=1) * 0.5
-    vertical = carbody(hist.vehicle_acceleration_m_per_s2)
-    return RunHistory(
-        time_s=hist.time_s,
-        observed_displacement=hist.structure_displacement,
-        observed_velocity=hist.structure_velocity,
-        observed_acceleration=hist.structure_acceleration,
-        wheel_vertical_force_N=p_wheels,
-        wheel_lateral_force_N=np.zeros_like(p_wheels),
-        static_wheel_load_N=np.repeat(loads, 2) * 0.5,
-        wheel_labels=tuple(
-            f"axle{i + 1}.{side}" for i in range(offsets.size) for side in ("left", "right")
-        ),
-        carbody_vertical_acceleration=vertical,
-        carbody_lateral_acceleration=np.zeros_like(vertical),
-    )
+    trains = [
+        SimpleTrain(
+            ctx.track_of(part)[0],
+            part.axle_offsets_m,
+            part.passage.start_m,
+            part.passage.direction * part.passage.speed_m_per_s,
+            **kw,
+        )
+        for part, (_, _, kw) in zip(parts, specs, strict=True)
+    ]
+    hists = simulate_simple_trains(ctx.integrator, trains, ctx.n_steps, ctx.observe, ctx.progress)
+    out = []
+    for part, hist, (loads, carbody, _) in zip(parts, hists, specs, strict=True):
+        offsets = part.axle_offsets_m
+        p_wheels = np.repeat(hist.contact_force_N, 2, axis=1) * 0.5
+        vertical = carbody(hist.vehicle_acceleration_m_per_s2)
+        out.append(
+            RunHistory(
+                time_s=hist.time_s,
+                observed_displacement=hist.structure_displacement,
+                observed_velocity=hist.structure_velocity,
+                observed_acceleration=hist.structure_acceleration,
+                wheel_vertical_force_N=p_wheels,
+                wheel_lateral_force_N=np.zeros_like(p_wheels),
+                static_wheel_load_N=np.repeat(loads, 2) * 0.5,
+                wheel_labels=tuple(
+                    f"axle{i + 1}.{side}" for i in range(offsets.size) for side in ("left", "right")
+                ),
+                carbody_vertical_acceleration=vertical,
+                carbody_lateral_acceleration=np.zeros_like(vertical),
+            )
+        )
+    return out
 
 
-def _simulate_moving_force(part: TrainPart, ctx: RunContext) -> RunHistory:
+def _simulate_moving_force(parts: list[TrainPart], ctx: RunContext) -> list[RunHistory]:
     """Moving forces: no carbody, recorded as one 'car' of zeros (the schema has a car dim)."""
-    loads = np.asarray(part.vehicle.axle_loads_N, dtype=float)
-    return _simple_history(
-        part, ctx, loads, lambda acc: np.zeros((acc.shape[0], 1, 3)), axle_loads_N=loads
-    )
+
+    def spec(part: TrainPart):
+        loads = np.asarray(part.vehicle.axle_loads_N, dtype=float)
+        return loads, lambda acc: np.zeros((acc.shape[0], 1, 3)), {"axle_loads_N": loads}
+
+    return _simple_histories(parts, ctx, [spec(part) for part in parts])
 
 
-def _simulate_sprung_mass(part: TrainPart, ctx: RunContext) -> RunHistory:
+def _simulate_sprung_mass(parts: list[TrainPart], ctx: RunContext) -> list[RunHistory]:
     """One sprung mass per car: it is the carbody, at both bogie positions."""
-    sm, n_ax = part.vehicle, part.axle_offsets_m.size
-    return _simple_history(
-        part,
-        ctx,
-        np.full(n_ax, sm.sprung_mass_kg * GRAVITY_M_PER_S2),
-        lambda acc: np.repeat(acc[:, :, None], 3, axis=2),  # the mass is the carbody
-        sprung_mass_kg=np.full(n_ax, sm.sprung_mass_kg),
-        stiffness_N_per_m=np.full(n_ax, sm.stiffness_N_per_m),
-        damping_N_s_per_m=np.full(n_ax, sm.damping_N_s_per_m),
-    )
+
+    def spec(part: TrainPart):
+        sm, n_ax = part.vehicle, part.axle_offsets_m.size
+        kw = {
+            "sprung_mass_kg": np.full(n_ax, sm.sprung_mass_kg),
+            "stiffness_N_per_m": np.full(n_ax, sm.stiffness_N_per_m),
+            "damping_N_s_per_m": np.full(n_ax, sm.damping_N_s_per_m),
+        }
+        loads = np.full(n_ax, sm.sprung_mass_kg * GRAVITY_M_PER_S2)
+        return loads, lambda acc: np.repeat(acc[:, :, None], 3, axis=2), kw  # the carbody
+
+    return _simple_histories(parts, ctx, [spec(part) for part in parts])
 
 
 #: One entry per train model (module docstring).

@@ -55,6 +55,7 @@ from railbridge.track.slab_track import SlabTrack
 __all__ = [
     "TRACK_BUILDERS",
     "FullModel",
+    "TrackRails",
     "assemble_full_model",
 ]
 
@@ -64,6 +65,16 @@ TRACK_BUILDERS = {
     TrackModel.BALLASTED: BallastedTrack,
     TrackModel.NONE: NoTrack,
 }
+
+
+@dataclass(frozen=True)
+class TrackRails:
+    """One track of the deck: its rails' node ids (left, right, by x; None without rails),
+    their x, the track centre's lateral offset from the girder axis."""
+
+    rail_nodes: tuple[NDArray, NDArray] | None
+    rail_x_m: NDArray | None
+    track_y_m: float
 
 
 @dataclass(frozen=True)
@@ -88,7 +99,9 @@ class FullModel:
     rail_axis_z_m: float
     wheel_range_m: tuple[float, float]
     rail_support: RailSupportSpec | None  # discrete rail supports (None: no rails)
-    ballasted: BallastedNodes | None = None  # ballasted track only
+    ballasted: BallastedNodes | None = None  # ballasted track only (track 1's)
+    #: every track on the deck, track 1 first (its rails are also ``rail_nodes``, …)
+    tracks: tuple[TrackRails, ...] = ()
 
     def bearing_damping_matrix(self, damping_N_s_per_m: NDArray | None = None) -> sp.csr_array:
         """Full-DOF damping of the bearing dampers (default: their own coefficients).
@@ -118,19 +131,31 @@ def assemble_full_model(
     track: TrackConfig,
     bridge: BridgeConfig,
     bearings: tuple[BearingElement, ...],
+    track_offsets_m: tuple[float, ...] | None = None,
 ) -> FullModel:
-    """Build and assemble the track–bridge model in full DOFs (see module docstring)."""
+    """Build and assemble the track–bridge model in full DOFs (see module docstring).
+
+    ``track_offsets_m``: the lateral offset of every track the deck carries (default: the
+    one track at ``bridge.track_offset_m``); each is built by the same track builder, its
+    slab or ballast tied to the girders at its own stations.
+    """
     geo = span_geometry(bridge)
-    deck = DeckLine(
-        geo.girder_start_m, geo.girder_end_m, bridge.girder_length_m, bridge.track_offset_m
-    )
-    track_part = TRACK_BUILDERS[track.model](track, deck)
+    offsets = (bridge.track_offset_m,) if track_offsets_m is None else tuple(track_offsets_m)
+    builders = [
+        TRACK_BUILDERS[track.model](
+            track, DeckLine(geo.girder_start_m, geo.girder_end_m, bridge.girder_length_m, y)
+        )
+        for y in offsets
+    ]
+    track_part = builders[0]
     parts = ModelParts()
     # phase 1: nodes (their order is the DOF numbering)
-    girder_ids, girder_x = add_girder_nodes(
-        parts, geo, [track_part.girder_stations(k) for k in range(bridge.n_spans)]
-    )
-    track_part.add_nodes(parts)
+    stations = [
+        np.concatenate([b.girder_stations(k) for b in builders]) for k in range(bridge.n_spans)
+    ]
+    girder_ids, girder_x = add_girder_nodes(parts, geo, stations)
+    for builder in builders:
+        builder.add_nodes(parts)
     nodes = BridgeNodes(girder_ids, girder_x, add_pier_nodes(parts, geo, bridge))
     bearing_x, bearing_pier = _bearing_anchors(geo, bearings)
     points = add_bearing_nodes(parts, bearings, bearing_x, geo.bearing_z_m)
@@ -148,7 +173,8 @@ def assemble_full_model(
         ),
         [nodes.pier_top(p) for p in bearing_pier],
     )
-    track_part.add_elements(parts, Girders(girder_ids, girder_x))
+    for builder in builders:
+        builder.add_elements(parts, Girders(girder_ids, girder_x))
     asm = parts.assemble()
     return FullModel(
         dofmap=asm.dofmap,
@@ -171,4 +197,7 @@ def assemble_full_model(
         rail_support=track_part.rail_support,
         # only the ballasted builder has support bodies that tests and outputs address
         ballasted=getattr(track_part, "nodes", None),
+        tracks=tuple(
+            TrackRails(b.rail_nodes, b.rail_x_m, y) for b, y in zip(builders, offsets, strict=True)
+        ),
     )

@@ -286,7 +286,9 @@ def build_structure(scenario: Scenario, bearings: BearingSet | None = None) -> S
             train.speed_m_per_s,
             train.car_length_m,
         )
-    full = assemble_full_model(scenario.track, scenario.bridge, bearings.elements)
+    full = assemble_full_model(
+        scenario.track, scenario.bridge, bearings.elements, scenario.track_offsets_m
+    )
     red = full.reduction
     k = red.matrix(full.stiffness)
     m = red.matrix(full.mass)

@@ -103,6 +103,18 @@ class ContactRows:
     lateral: NDArray
     station: NDArray
 
+    def mirrored(self) -> ContactRows:
+        """The rows seen by a train running towards −x: its frame is the track's turned by
+        180° about z, so its left wheel touches the track's right rail and its lateral
+        axis is −y (sides swapped, lateral coefficients negated). Gathered displacements
+        and scattered forces are then in the train's own frame."""
+        return ContactRows(
+            self.dofs,
+            np.ascontiguousarray(self.vertical[:, ::-1, :]),
+            np.ascontiguousarray(-self.lateral[:, ::-1, :]),
+            self.station,
+        )
+
     def gather(self, u: NDArray) -> tuple[NDArray, NDArray]:
         """Vertical and lateral displacement (n, 2) of the contact points."""
         return gather_rows(u, self.dofs, self.vertical, self.lateral)
@@ -365,13 +377,18 @@ def _line(
     return _Line(np.asarray(x, float), dofs, y_off, z_off, station0)
 
 
-def track_geometry(structure: Structure, rail_name: str = "chn60") -> TrackGeometry:
-    """Contact lines of the structure (module docstring)."""
+def track_geometry(structure: Structure, rail_name: str = "chn60", track: int = 1) -> TrackGeometry:
+    """Contact lines of track ``track`` (1, or 2 on a double-track deck) of the structure
+    (module docstring)."""
     full = structure.full
-    if full.rail_nodes is not None:
+    rails = full.tracks[track - 1] if full.tracks else None
+    rail_nodes = full.rail_nodes if rails is None else rails.rail_nodes
+    rail_x = full.rail_x_m if rails is None else rails.rail_x_m
+    track_y = full.track_y_m if rails is None else rails.track_y_m
+    if rail_nodes is not None:
         head = rail_by_name(rail_name).head_above_axis_m
-        left = _line(structure, full.rail_nodes[0], full.rail_x_m, 0.0, head, 0)
-        right = _line(structure, full.rail_nodes[1], full.rail_x_m, 0.0, head, 0)
+        left = _line(structure, rail_nodes[0], rail_x, 0.0, head, 0)
+        right = _line(structure, rail_nodes[1], rail_x, 0.0, head, 0)
         return TrackGeometry([left], [right], structure.n_dofs, on_rails=True)
     # Without rails nothing bridges a girder end: wheels run on the girder only between its
     # bearing lines (where it barely moves vertically) and on rigid ground elsewhere, so they
@@ -383,7 +400,7 @@ def track_geometry(structure: Structure, rail_name: str = "chn60") -> TrackGeome
         keep = (xs >= geo.entry_bearing_m[k] - 1e-9) & (xs <= geo.exit_bearing_m[k] + 1e-9)
         ids_k, xs_k = ids[keep], xs[keep]
         for side, sign in ((left, 1.0), (right, -1.0)):
-            y_rail = full.track_y_m + sign * RAIL_HALF_GAUGE_M
+            y_rail = track_y + sign * RAIL_HALF_GAUGE_M
             side.append(_line(structure, ids_k, xs_k, y_rail, deck_above_axis, station0))
         station0 += xs_k.size - 1
     return TrackGeometry(left, right, structure.n_dofs, on_rails=False)

@@ -31,14 +31,15 @@ def _read_needed(path: Path, histories: tuple[str, ...]) -> xr.Dataset:
     train; a 40-case study does not need it in memory to be combined.
     """
     with xr.open_dataset(path, engine="h5netcdf") as ds:
-        keep = {name for name, var in ds.data_vars.items() if var.ndim == 0}
+        keep = {name for name, var in ds.data_vars.items() if var.dims in ((), ("train",))}
         keep |= set(histories)
         return ds[sorted(keep & set(ds.data_vars))].load()
 
 
 def _scalars(ds: xr.Dataset) -> dict[str, xr.DataArray]:
-    """The case's scalar summaries (the indicator registry's, as its run wrote them)."""
-    return {name: var for name, var in ds.data_vars.items() if var.ndim == 0}
+    """The case's scalar summaries (the indicator registry's, as its run wrote them), and
+    per train those of a run with several (``*_by_train``, ``train_*``: dims ``train``)."""
+    return {name: var for name, var in ds.data_vars.items() if var.dims in ((), ("train",))}
 
 
 def _coordinate(values: list) -> np.ndarray:
@@ -121,7 +122,10 @@ def combine_study(
     first_scalars = _scalars(first)
     for name, template in first_scalars.items():
         column = [None if ds is None else _scalars(ds)[name].values for ds in per_case]
-        combined[name] = ("case", _stack(column, template.values), dict(template.attrs))
+        dims = ("case", *template.dims)  # a study varies the trains' keys, not their number
+        combined[name] = (dims, _stack(column, template.values), dict(template.attrs))
+    if "train" in first.coords:
+        combined = combined.assign_coords(train=first["train"])
 
     omitted = _add_histories(combined, plan, per_case, first)
     combined.attrs.update(

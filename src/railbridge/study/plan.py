@@ -105,10 +105,24 @@ def case_hash(scenario_toml: str) -> str:
 
 
 def _set_path(data: dict[str, Any], path: str, value: Any) -> None:
+    """Set ``path`` in the scenario ``data``; a number addresses an entry of an array of
+    tables (``trains.1.meet_at_m``: the first ``[[trains]]`` entry), which must exist."""
     parts = path.split(".")
-    node = data
-    for part in parts[:-1]:
-        node = node.setdefault(part, {})
+    node: Any = data
+    for depth, part in enumerate(parts[:-1]):
+        if isinstance(node, dict) and parts[depth + 1].isdigit():
+            node = node.setdefault(part, [])
+        elif isinstance(node, list):
+            k = int(part)
+            if not 1 <= k <= len(node):
+                table = ".".join(parts[:depth])
+                raise InputError(
+                    f"'{path}': the base scenario has {len(node)} [[{table}]] entries; "
+                    f"allowed: {table}.1 … {table}.{len(node)}"
+                )
+            node = node[k - 1]
+        else:
+            node = node.setdefault(part, {})
     node[parts[-1]] = value
 
 

@@ -185,6 +185,13 @@ def _nested_model(annotation: Any) -> Any:
     return None
 
 
+def _entry_model(annotation: Any) -> Any:
+    """The record of an array of tables (``tuple[X, ...]``: ``[[trains]]``), or None."""
+    if getattr(annotation, "__origin__", None) is not tuple:
+        return None
+    return _nested_model(annotation.__args__[0])
+
+
 def check_path(path: str) -> None:
     """Raise InputError (message without file name) if ``path`` is not an overridable key.
 
@@ -197,12 +204,25 @@ def check_path(path: str) -> None:
         raise InputError(f"unknown damage key '{path}'; {_DAMAGE_HELP}")
     model: Any = Scenario
     parts = path.split(".")
+    entry = None  # the record of an array of tables whose entry number comes next
     for depth, part in enumerate(parts):
         table = ".".join(parts[:depth]) or "top level"
+        if entry is not None:  # ``trains.2.speed_km_per_h``: entry 2 of [[trains]]
+            if not part.isdigit() or int(part) < 1 or depth == len(parts) - 1:
+                raise InputError(
+                    f"'{path}': [[{table}]] entries are addressed by number; allowed: "
+                    f"'{table}.<N>.<key>' with N = 1, 2, … (keys: "
+                    f"{', '.join(sorted(entry.model_fields))})"
+                )
+            model, entry = entry, None
+            continue
         fields = {k: f for k, f in model.model_fields.items() if k not in ("schema_version",)}
         if part not in fields:
             allowed = ", ".join(sorted(fields))
             raise InputError(f"unknown key '{path}'; allowed keys in [{table}]: {allowed}")
+        entry = _entry_model(fields[part].annotation) if part != "cars" else None
+        if entry is not None:
+            continue
         nested = _nested_model(fields[part].annotation)
         last = depth == len(parts) - 1
         if nested is None and not last:

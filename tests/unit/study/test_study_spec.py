@@ -243,3 +243,37 @@ def test_check_path_accepts_every_damage_form_and_nested_optional_tables():
         "track.ballast.sleeper_mass_kg",
     ):
         check_path(path)
+
+
+def test_a_further_trains_keys_are_addressed_by_its_entry_number(tmp_path):
+    """``trains.1.meet_at_m``: the first ``[[trains]]`` entry (issue 28's meeting sweep)."""
+    check_path("trains.1.meet_at_m")
+    check_path("trains.2.speed_km_per_h")
+    check_path("second_track.offset_m")
+    for bad, expect in [
+        ("trains.meet_at_m", "addressed by number"),
+        ("trains.1", "addressed by number"),
+        ("trains.1.sped_km_per_h", "unknown key 'trains.1.sped_km_per_h'"),
+    ]:
+        with pytest.raises(InputError, match=expect):
+            check_path(bad)
+    base = tmp_path / "base.toml"
+    base.write_text(
+        "schema_version = 1\n[second_track]\noffset_m = -2.5\n[[trains]]\ntrack = 2\n"
+        'direction = "-x"\nmeet_at_m = 10.0\n'
+    )
+    sweep = _sweep(
+        tmp_path,
+        'base = "base.toml"\nmode = "zip"\n[parameters]\n'
+        '"trains.1.meet_at_m" = [4.0, 16.3]\n"trains.1.speed_km_per_h" = [250, 300]\n',
+    )
+    plan = plan_study(load_sweep(sweep))
+    got = [
+        (c.scenario.trains[0].meet_at_m, c.scenario.trains[0].speed_km_per_h) for c in plan.cases
+    ]
+    assert got == [(4.0, 250.0), (16.3, 300.0)]
+    beyond = _sweep(
+        tmp_path, 'base = "base.toml"\n[parameters]\n"trains.2.meet_at_m" = [4.0]\n', "b.toml"
+    )
+    with pytest.raises(InputError, match=r"has 1 \[\[trains\]\] entries"):
+        plan_study(load_sweep(beyond))
