@@ -70,7 +70,8 @@ NOTES = {
     "second_track.offset_m": "track 2's centre from the girder axis, +y to the left (the "
     "seed's girder: -2.5); at least `track.slab_width_m` from track 1",
     "second_track.irregularity_seed": "seed of track 2's own irregularity sample (the "
-    "spectrum and window of `[irregularity]`); the loader's default: `run.seed` + 1",
+    "spectrum and window of `[irregularity]`); absent: `run.seed` + 1, so a study over "
+    "`run.seed` draws new samples on both tracks",
     "second_track.irregularity_file": 'with `irregularity.spectrum = "file"`: track 2\'s '
     "own profile CSV (as `irregularity.file`); the defects lie on track 1",
     "second_track.irregularity_file_sha256": "set by the loader, as `irregularity.file_sha256`",

@@ -55,7 +55,7 @@ _DOUBLE_TRACK = """
 # the model and contact keys of [train] and, unless they say, its formation and speed.
 [second_track]
 offset_m = -2.5                   # track 2's centre to the right (-y) of the girder axis
-irregularity_seed = 20221129      # its own irregularity sample (default: run.seed + 1)
+# irregularity_seed = 7           # its own irregularity sample; absent: run.seed + 1
 
 [[trains]]
 track = 2                         # the train runs on track 2
@@ -185,15 +185,12 @@ def _resolve_trains(merged: dict[str, Any], source: str, base_dir: Path | None) 
 
 
 def _resolve_second_track(merged: dict[str, Any], source: str, base_dir: Path | None) -> None:
-    """``[second_track]``: its irregularity seed (default ``run.seed`` + 1) and its profile
-    file made absolute with its sha256, as ``[irregularity] file``'s."""
+    """``[second_track]``: its profile file made absolute with its sha256, as
+    ``[irregularity] file``'s."""
     second = merged.get("second_track")
     if not isinstance(second, Mapping):
         return
     second = dict(second)
-    seed = merged.get("run", {}).get("seed")
-    if "irregularity_seed" not in second and isinstance(seed, int):
-        second["irregularity_seed"] = seed + 1
     if isinstance(second.get("irregularity_file"), str):
         path, digest = _profile_digest(
             second["irregularity_file"],

@@ -234,13 +234,14 @@ class SecondTrackConfig(_Record):
     It is built as ``[track]`` says (type, rails, fasteners, slab or ballast), centred
     ``offset_m`` from the girder axis (+y to the left), and carries its own irregularity
     sample: the spectrum and wavelength window of ``[irregularity]`` drawn with
-    ``irregularity_seed`` (the loader's default: ``run.seed`` + 1), or its own measured
-    profile ``irregularity_file`` when ``irregularity.spectrum = "file"``. The defects of
-    ``[[irregularity.defect]]`` lie on track 1.
+    ``irregularity_seed`` (absent: ``run.seed`` + 1, so that a study over ``run.seed``
+    draws new samples on both tracks), or its own measured profile ``irregularity_file``
+    when ``irregularity.spectrum = "file"``. The defects of ``[[irregularity.defect]]`` lie
+    on track 1.
     """
 
     offset_m: float
-    irregularity_seed: Annotated[int, Field(ge=0, lt=2**63)]
+    irregularity_seed: Annotated[int, Field(ge=0, lt=2**63)] | None = None
     irregularity_file: Annotated[str, Field(min_length=1)] | None = None  # made absolute
     irregularity_file_sha256: Annotated[str, Field(pattern=r"^[0-9a-f]{64}$")] | None = None
 
@@ -489,6 +490,14 @@ class Scenario(_Record):
     damage: tuple[DamageEntry, ...] = ()
     second_track: SecondTrackConfig | None = None
     trains: tuple[TrainEntry, ...] = ()
+
+    @property
+    def second_track_seed(self) -> int | None:
+        """The seed of track 2's irregularity sample (None: no track 2)."""
+        second = self.second_track
+        if second is None:
+            return None
+        return self.run.seed + 1 if second.irregularity_seed is None else second.irregularity_seed
 
     @property
     def track_offsets_m(self) -> tuple[float, ...]:

@@ -77,7 +77,7 @@ def _track_irregularity(
                 "defect": (),  # the defects lie on track 1
             }
         )
-        seed = second.irregularity_seed
+        seed = scenario.second_track_seed
     return track_irregularity(config, seed=seed, x0_m=x0, length_m=length)
 
 
@@ -204,6 +204,8 @@ def run_scenario(
     result.attrs.update(verdict_attrs(result, setup.track_builder.BALLASTED, not_produced))
     # where the run leaves the model's validity, said in the result and by the command line
     result.attrs["validity_warnings"] = "\n".join(validity_warnings(result))
+    if scenario.second_track is not None:  # the seed of track 2's sample, as `seed` is 1's
+        result.attrs["second_track_seed"] = int(scenario.second_track_seed)
     result.attrs["structure_model"] = (
         reduction.describe() if reduction is not None else "full: every DOF of the structure"
     )
