@@ -83,7 +83,11 @@ def time_one(sc):
         f"peak memory (max RSS): {resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024:.0f} MB"
     )
     for name in sorted(str(v) for v in ds.data_vars if str(v).startswith("max_")):
-        print(f"{name}: {float(ds[name]):.5g} {ds[name].attrs.get('units', '')}")
+        values = ds[name].values  # per train (``*_by_train``) in a run of several
+        shown = (
+            f"{float(values):.5g}" if values.ndim == 0 else ", ".join(f"{x:.5g}" for x in values)
+        )
+        print(f"{name}: {shown} {ds[name].attrs.get('units', '')}")
     for name in ("sperling_index_vertical", "sperling_index_lateral"):
         if name in ds:
             print(f"{name}: {ds[name].values.round(3).tolist()}")

@@ -35,7 +35,7 @@ BRIDGE = {
     "max_midspan_lateral_displacement": "lat. disp.",
     "max_midspan_lateral_acceleration": "lat. acc.",
 }
-RATE = "damage_case3_rate"
+RATE = "rate_case3"
 
 
 def _values(ds: xr.Dataset, name: str) -> xr.DataArray:
@@ -79,10 +79,21 @@ def main() -> None:
             cells = [_cell(_changes(ds, name)[0]) for name in names]
             print(f"| {label} | " + " | ".join(cells) + " |")
         print()
-    print("Intact means (the track-2 train's / the bridge's), alone and met:\n")
+    alone, met = studies.values()
+    print("What the meeting itself does on the intact bridge (met / alone − 1, same seeds):\n")
+    print("| | " + " | ".join({**TRAIN, **BRIDGE}.values()) + " |")
+    print("|---" * (len(TRAIN) + len(BRIDGE) + 1) + "|")
+    cells = [_cell(_changes(met, n)[1] / _changes(alone, n)[1] - 1.0) for n in {**TRAIN, **BRIDGE}]
+    print("| intact | " + " | ".join(cells) + " |\n")
+    print("Means over the seeds, intact → 80 % (the track-2 train's; the bridge's):\n")
+    print("| | " + " | ".join(studies) + " |")
+    print("|---|---|---|")
     for name in (*TRAIN, *BRIDGE):
-        means = [f"{_changes(ds, name)[1].mean():.5g}" for ds in studies.values()]
-        print(f"- {name}: {' / '.join(means)}")
+        pairs = []
+        for ds in studies.values():
+            _, intact, damaged = _changes(ds, name)
+            pairs.append(f"{intact.mean():.4g} → {damaged.mean():.4g}")
+        print(f"| {name} | " + " | ".join(pairs) + " |")
 
 
 if __name__ == "__main__":

@@ -89,7 +89,7 @@ def check_irregularity(setup: Setup) -> None:
     at least 4 times per ``min_wavelength_m``, the shortest wave the run is meant to carry.
     Profiles and defects need a train model with wheel–rail contact.
     """
-    scenario, plan, passage = setup.scenario, setup.plan, setup.passage
+    scenario, plan = setup.scenario, setup.plan
     irr = scenario.irregularity
     file = irr.spectrum is IrregularitySpectrum.FILE
     if not (file or irr.defect):
@@ -101,7 +101,7 @@ def check_irregularity(setup: Setup) -> None:
         )
     if not file:
         return
-    passages = setup.passages or (passage,)
+    passages = setup.passages
     files = [(1, irr.file)]
     if scenario.second_track is not None:
         files.append((2, scenario.second_track.irregularity_file))
@@ -145,10 +145,10 @@ def _structure_bytes(scenario: Scenario, n_dofs: int) -> float:
 
 def estimate_run(setup: Setup) -> RunEstimate:
     """Steps, structural DOFs, numbers recorded per step and peak memory of a run."""
-    scenario, entry, passage = setup.scenario, setup.train_model, setup.passage
+    scenario, entry = setup.scenario, setup.train_model
     n_dofs = _estimated_dofs(scenario)
     n_observed = 10 * scenario.bridge.n_spans  # 2 mid-span rows and 8 bearing rows a span
-    passages = setup.passages or (passage,)
+    passages = setup.passages
     n_wheels = sum(2 * p.axle_offsets_m.size for p in passages)
     n_cars = sum(p.n_cars if entry.records_cars else 1 for p in passages)
     n_recorded = 1 + 3 * n_observed + 2 * n_wheels + 4 * n_cars
@@ -173,7 +173,8 @@ def preflight(scenario: Scenario, *, max_memory_bytes: float | None = None) -> R
     """
     setup = resolve(scenario)
     setup.track_builder.check(scenario.track)
-    setup.train_model.check_time_step(scenario, setup.passage, setup.track_builder)
+    for passage in setup.passages:  # each train's vehicle and speed
+        setup.train_model.check_time_step(scenario, passage, setup.track_builder)
     estimate = estimate_run(setup)
     check_irregularity(setup)
     check_memory(

@@ -156,7 +156,7 @@ def run_scenario(
     if structure is None:
         structure = build_structure(scenario, setup.bearings)
     model, plan = setup.train_model, setup.plan
-    passages = setup.passages or (setup.passage,)
+    passages = setup.passages
     trains = [model.build(scenario, passage, structure) for passage in passages]
     used = {passage.track for passage in passages}
     geometries = [

@@ -7,12 +7,14 @@ that none of them rebuilds a train, converts a speed or picks a builder by hand:
 
 * the train model's entry (:data:`railbridge.solver.trains.TRAIN_MODELS`) and the track
   type's builder class (:data:`railbridge.structure.build.TRACK_BUILDERS`);
-* the :class:`~railbridge.solver.passage.Passage`: the consist the train model runs, its
-  speed in m/s (``TrainConfig.speed_m_per_s``, the one conversion from km/h), its start
-  clear of the FE window and its travel until the last axle has left the last girder;
+* a :class:`~railbridge.solver.passage.Passage` per train (``[train]``, then each
+  ``[[trains]]`` entry, :func:`plan_trains`): the consist the train model runs, its speed
+  in m/s (``speed_m_per_s``, the one conversion from km/h), its track and direction, its
+  start clear of the FE window and its travel until the last axle has left the bridge;
 * the :class:`~railbridge.bearing.elements.BearingSet`: every bearing spring's stiffness and
-  damping, from the damage, the law and the loading frequency of this train;
-* the :class:`RunPlan`: duration, step count and output decimation.
+  damping, from the damage, the law and the loading frequency of train 1;
+* the :class:`RunPlan`: duration (until the last train has left), step count and output
+  decimation.
 
 The bridge has one builder (:mod:`railbridge.bridge.builder`); the girder geometry is the
 ``deck``.
@@ -61,7 +63,7 @@ class Setup:
     bearings: BearingSet
     plan: RunPlan
     #: every train's passage, train 1 (``passage``) first, then the ``[[trains]]`` entries
-    passages: tuple[Passage, ...] = ()
+    passages: tuple[Passage, ...]
 
     @property
     def n_tracks(self) -> int:

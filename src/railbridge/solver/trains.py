@@ -335,7 +335,7 @@ def _check_simple_time_step(
     if v * dt > element * (1.0 + 1e-9):  # exactly one element a step is allowed
         raise InputError(
             f"[run] time_step_s = {dt:g} s moves the loads {v * dt:.3g} m per step, more than "
-            f"one {line} of {element:g} m at {scenario.train.speed_km_per_h:g} km/h; allowed: "
+            f"one {line} of {element:g} m at {v * 3.6:g} km/h; allowed: "
             f"time_step_s <= {element / v:.3g}"
         )
     f1 = _first_bending_Hz(scenario)

@@ -211,3 +211,14 @@ def test_bad_train_layouts_are_refused(extra, expect):
     data = {k: v for k, v in data.items() if v is not None}
     with pytest.raises(InputError, match=expect.replace("[", r"\[").replace("]", r"\]")):
         resolve(scenario_from_dict(data))
+
+
+def test_every_trains_time_step_is_checked():
+    """A faster second train must not move its loads more than one element a step."""
+    from railbridge.solver.preflight import preflight
+
+    data = _case(1)  # Δt = 2 ms: train 1 at 350 km/h moves 0.194 m a step on 0.25 m elements
+    preflight(scenario_from_dict(data))
+    data["trains"] = [{"track": 2, "direction": "-x", "speed_km_per_h": 500.0}]
+    with pytest.raises(InputError, match="at 500 km/h"):
+        preflight(scenario_from_dict(data))

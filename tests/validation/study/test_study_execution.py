@@ -17,6 +17,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import xarray as xr
 from click.testing import CliRunner
 from distributed import LocalCluster
 
@@ -246,3 +247,35 @@ def test_two_studies_on_one_folder_compute_each_case_once(tmp_path):
     assert sorted(computed) == sorted(plan.unique_hashes)  # every case once, none twice
     assert not list((out / "cases").glob("*.lock"))  # every claim released
     assert list(read_result(out / "study.nc").case_status.values) == ["ok"] * 4
+
+
+def test_a_meeting_sweep_keeps_each_trains_indicators(tmp_path):
+    """Issue 28: a sweep over the second train's meeting point; study.nc keeps the per-train
+    variables on (case, train), each equal to its case file's."""
+    base = tmp_path / "meeting.toml"
+    base.write_text(
+        "schema_version = 1\n[second_track]\noffset_m = -2.5\n[[trains]]\ntrack = 2\n"
+        'direction = "-x"\nmeet_at_m = 8.0\n'
+    )
+    spec = spec_from_dict(
+        {
+            "schema_version": 1,
+            "name": "meet",
+            "base": str(base),
+            "base_overrides": {**FORCES_CHEAP, "run.time_step_s": 1e-3},
+            "parameters": {"trains.1.meet_at_m": [8.0, 24.0]},
+        },
+        source=str(tmp_path / "sweep.toml"),
+    )
+    plan = plan_study(spec)
+    run_study(plan, tmp_path / "out", use_dask=False)
+    with xr.open_dataset(tmp_path / "out" / "study.nc") as ds:
+        per_train = ds.train_leading_axle_start.load()
+        deflection = ds.max_midspan_vertical_displacement.load()
+    assert per_train.dims == ("case", "train")
+    for k, case in enumerate(plan.cases):
+        one = read_result(case_path(tmp_path / "out" / "cases", case.hash))
+        np.testing.assert_array_equal(per_train[k].values, one.train_leading_axle_start.values)
+        assert float(deflection[k]) == float(one.max_midspan_vertical_displacement)
+    # the later meeting starts train 2 farther out
+    assert per_train[1, 1] > per_train[0, 1]
