@@ -42,6 +42,7 @@ __all__ = [
     "find_indicator",
     "indicator_table",
     "summarise",
+    "train_verdict_attrs",
     "verdict_attrs",
     "without_not_produced",
 ]
@@ -355,6 +356,30 @@ def verdict_attrs(
     return attrs
 
 
+def train_verdict_attrs(
+    ds: xr.Dataset, indicators: Sequence[Indicator] = INDICATORS
+) -> dict[str, object]:
+    """Per train of a run with several (:mod:`railbridge.solver.multi_train`):
+    ``verdict_train<k>`` = "fail" if any of its train indicators (``*_by_train``) exceeds
+    the case's limit (``limit_*`` attrs, :func:`verdict_attrs`), else "pass"; and
+    ``failing_train<k>``, the indicators that fail. Nothing for a single train."""
+    if "train" not in ds.dims:
+        return {}
+    attrs: dict[str, object] = {}
+    for i, k in enumerate(ds["train"].values):
+        failing = []
+        for ind in by_group(Group.TRAIN, indicators):
+            name, limit = f"{ind.name}_by_train", ds.attrs.get(f"limit_{ind.name}")
+            if name not in ds or limit is None:
+                continue
+            value = float(ds[name].values[i]) * ind.display_scale
+            if np.isfinite(value) and value > float(limit):
+                failing.append(ind.name)
+        attrs[f"verdict_train{k}"] = "fail" if failing else "pass"
+        attrs[f"failing_train{k}"] = ", ".join(failing)
+    return attrs
+
+
 def indicator_table(ds: xr.Dataset, indicators: Sequence[Indicator] = INDICATORS) -> str:
     """The ``railbridge run`` table: label, value in display units, unit, limit, verdict.
 
@@ -394,7 +419,11 @@ def _train_blocks(ds: xr.Dataset, indicators: Sequence[Indicator]) -> list[str]:
     for i, k in enumerate(ds["train"].values):
         d = "+x" if int(ds["train_direction"].values[i]) > 0 else "-x"
         speed = float(ds["train_speed"].values[i]) * 3.6
-        lines.append(f"train {k} (track {int(ds['train_track'].values[i])}, {d}, {speed:g} km/h)")
+        verdict = ds.attrs.get(f"verdict_train{k}")
+        shown = f": {verdict}" if verdict else ""
+        lines.append(
+            f"train {k} (track {int(ds['train_track'].values[i])}, {d}, {speed:g} km/h){shown}"
+        )
         for ind in by_group(Group.TRAIN, indicators):
             name = f"{ind.name}_by_train"
             if name not in ds:

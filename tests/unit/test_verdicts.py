@@ -41,3 +41,32 @@ def test_a_moving_force_run_shows_na_where_it_has_no_vehicle_and_a_verdict_elsew
     row = next(line for line in table.splitlines() if line.startswith("derailment factor"))
     assert "n/a" in row and "0.8" in row
     assert table.splitlines()[-1].startswith("verdict: ")
+
+
+def test_each_train_of_a_run_with_several_gets_its_own_verdict():
+    """Issue 28: the verdict names the train. Train 2 unloads its wheels beyond the limit,
+    train 1 does not; the table says which."""
+    import xarray as xr
+
+    from railbridge.indicators import indicator_table, train_verdict_attrs
+
+    ds = xr.Dataset(
+        {
+            "max_wheel_unloading_rate": ((), 0.7),
+            "max_wheel_unloading_rate_by_train": (("train",), [0.3, 0.7]),
+            "max_derailment_factor_by_train": (("train",), [0.2, 0.1]),
+            "train_direction": (("train",), [1, -1]),
+            "train_track": (("train",), [1, 2]),
+            "train_speed": (("train",), [350 / 3.6, 300 / 3.6]),
+        },
+        coords={"train": [1, 2]},
+        attrs={"limit_max_wheel_unloading_rate": 0.6, "limit_max_derailment_factor": 0.8},
+    )
+    attrs = train_verdict_attrs(ds)
+    assert attrs["verdict_train1"] == "pass" and attrs["failing_train1"] == ""
+    assert attrs["verdict_train2"] == "fail"
+    assert attrs["failing_train2"] == "max_wheel_unloading_rate"
+    ds.attrs.update(attrs)
+    table = indicator_table(ds)
+    assert "train 2 (track 2, -x, 300 km/h): fail" in table
+    assert "train 1 (track 1, +x, 350 km/h): pass" in table

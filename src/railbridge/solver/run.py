@@ -24,7 +24,7 @@ import scipy.sparse as sp
 import xarray as xr
 
 from railbridge.fem.parts import NodeKind
-from railbridge.indicators import verdict_attrs, without_not_produced
+from railbridge.indicators import train_verdict_attrs, verdict_attrs, without_not_produced
 from railbridge.irregularity.build import track_irregularity
 from railbridge.irregularity.samples import IrregularitySample
 from railbridge.modal.craig_bampton import craig_bampton
@@ -202,6 +202,7 @@ def run_scenario(
     not_produced = model.not_produced
     result = without_not_produced(result, scenario.train.model.value, not_produced)
     result.attrs.update(verdict_attrs(result, setup.track_builder.BALLASTED, not_produced))
+    result.attrs.update(train_verdict_attrs(result))  # several trains: each one's verdict
     # where the run leaves the model's validity, said in the result and by the command line
     result.attrs["validity_warnings"] = "\n".join(validity_warnings(result))
     if scenario.second_track is not None:  # the seed of track 2's sample, as `seed` is 1's

@@ -60,6 +60,27 @@ def test_scenario_default_prints_valid_toml(tmp_path):
     assert "speed_km_per_h = 350.0" in check.stdout
 
 
+def test_scenario_default_double_track_is_a_meeting_on_two_tracks(tmp_path):
+    """``--double-track``: the default plus track 2 at -2.5 m and a train on it meeting train
+    1 at mid-span; it passes every check, alone and with ``--track ballasted``."""
+    from railbridge.params import load_scenario
+    from railbridge.solver.setup import resolve
+
+    for extra in ([], ["--track", "ballasted"]):
+        result = _run(["scenario", "default", "--double-track", *extra])
+        assert result.exit_code == 0
+        path = tmp_path / "double.toml"
+        path.write_text(result.stdout)
+        assert _run(["scenario", "check", str(path)]).exit_code == 0
+        sc = load_scenario(path)
+        assert sc.track_offsets_m == (2.5, -2.5)
+        (other,) = sc.trains
+        assert (other.track, other.direction.value, other.meet_at_m) == (2, "-x", 16.3)
+        first, second = resolve(sc).passages
+        t_meet = (16.3 - first.start_m) / first.speed_m_per_s
+        assert float(second.leading_axle_m(t_meet)) == pytest.approx(16.3, abs=1e-9)
+
+
 TINY_TOML = """
 schema_version = 1
 [train]
