@@ -70,8 +70,9 @@ NOTES = {
     "second_track.offset_m": "track 2's centre from the girder axis, +y to the left (the "
     "seed's girder: -2.5); at least `track.slab_width_m` from track 1",
     "second_track.irregularity_seed": "seed of track 2's own irregularity sample (the "
-    "spectrum and window of `[irregularity]`); absent: `run.seed` + 1, so a study over "
-    "`run.seed` draws new samples on both tracks",
+    "spectrum and window of `[irregularity]`); absent: one derived from `run.seed` (NumPy "
+    "SeedSequence of (run.seed, 2)), so a study over `run.seed` draws new samples on both "
+    "tracks and never reuses a track-1 seed",
     "second_track.irregularity_file": 'with `irregularity.spectrum = "file"`: track 2\'s '
     "own profile CSV (as `irregularity.file`); the defects lie on track 1",
     "second_track.irregularity_file_sha256": "set by the loader, as `irregularity.file_sha256`",

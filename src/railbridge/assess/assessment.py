@@ -42,7 +42,7 @@ from railbridge.params import scenario_from_dict, scenario_to_toml
 from railbridge.params.scenario import Scenario, TrainModel
 from railbridge.params.units import m_per_s
 from railbridge.params.vehicle_schema import VehicleKind
-from railbridge.solver.setup import resolve
+from railbridge.solver.setup import refuse_several_trains, resolve
 from railbridge.solver.trains import TRAIN_MODELS
 from railbridge.structure.build import TRACK_BUILDERS
 from railbridge.vehicle.catalog import LIBRARY_NAMES, vehicle_kind
@@ -351,6 +351,7 @@ def run_assessment(
     InputError
         A train that is not a moving-force or full vehicle, or a bad option.
     """
+    refuse_several_trains(scenario, "railbridge assess")
     base, source = assessment_scenario(scenario, opts, damping_given=damping_given)
     base_toml = scenario_to_toml(base)
     trains = {}
@@ -424,8 +425,13 @@ def compare_checks(damaged: xr.Dataset, intact_checks: xr.Dataset) -> xr.Dataset
     for name in ("value", "margin"):
         out[f"intact_{name}"] = intact_checks[name]
         out[f"{name}_change"] = damaged[name] - intact_checks[name]
-        out[f"intact_{name}"].attrs.update(units="1", long_name=f"intact bridge: check {name}")
-        out[f"{name}_change"].attrs.update(units="1", long_name=f"damaged − intact: check {name}")
+        # in each row's check_units, as the check's own value and margin
+        out[f"intact_{name}"].attrs.update(
+            units="check_units", long_name=f"intact bridge: {damaged[name].attrs['long_name']}"
+        )
+        out[f"{name}_change"].attrs.update(
+            units="check_units", long_name=f"damaged - intact: {damaged[name].attrs['long_name']}"
+        )
     out["intact_verdict"] = intact_checks["verdict"]
     out["intact_verdict"].attrs.update(units="1", long_name="intact bridge: check verdict")
     return out

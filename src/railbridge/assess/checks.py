@@ -191,17 +191,36 @@ def assessment_checks(env: xr.Dataset, basis: AssessBasis) -> xr.Dataset:
             name: ("check", np.asarray(values, dtype=float if name in _FLOATS else str))
             for name, values in table.items()
         },
-        coords={"check": ("check", np.arange(1, len(rows) + 1), {"units": "1"})},
+        coords={
+            "check": (
+                "check",
+                np.arange(1, len(rows) + 1),
+                {"units": "1", "long_name": "check number"},
+            )
+        },
     )
     for name in CHECK_FIELDS:
-        ds[name].attrs.update(units=_UNITS.get(name, "1"), long_name=f"check {name}")
+        ds[name].attrs.update(units=_UNITS.get(name, "1"), long_name=_LONG_NAMES[name])
     verdicts = set(table["verdict"])
     ds.attrs["verdict"] = "fail" if "fail" in verdicts else "pass"
     return ds
 
 
 _FLOATS = ("value", "limit", "margin", "speed")
-_UNITS = {"speed": "m/s"}
+#: value, limit and margin are in each row's own units (``check_units``): one CF ``units``
+#: cannot hold them, so the attribute names the variable that does
+_UNITS = {"speed": "m/s", "value": "check_units", "limit": "check_units", "margin": "check_units"}
+_LONG_NAMES = {
+    "quantity": "checked quantity",
+    "clause": "EN clause of the check",
+    "value": "governing value (in the row's check_units)",
+    "limit": "limit (in the row's check_units; NaN: informative)",
+    "margin": "margin: limit - value (value - limit for a lower bound), in check_units",
+    "units": "units of the row's value and limit",
+    "train": "train that governs",
+    "speed": "speed that governs",
+    "verdict": "pass | fail | info (no limit applied)",
+}
 
 
 def _bearing_rows(env: xr.Dataset) -> list[dict]:

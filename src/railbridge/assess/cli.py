@@ -180,6 +180,7 @@ def assess(
     from railbridge.assess.report import REPORT_FILES
     from railbridge.outputs import check_output_names
     from railbridge.params import load_scenario
+    from railbridge.solver.setup import refuse_several_trains
 
     if scenario is not None and not scenario.exists():
         raise InputError(f"{scenario}: scenario file not found")
@@ -200,6 +201,7 @@ def assess(
     if not opts.trains:
         raise InputError("--trains: allowed: one or more train names or vehicle files")
     sc = load_scenario(scenario)
+    refuse_several_trains(sc, "railbridge assess")  # before any output folder is made
     check_output_names(out_dir, REPORT_FILES)  # the inputs read so far may not be replaced
     top = 1.2 * opts.line_speed(sc)
     if not 0 < opts.min_speed_km_per_h < top:

@@ -65,6 +65,11 @@ def assessment_dataset(
     envelopes as ``intact_*`` variables over ``intact_speed``."""
     checks = result.checks.rename({n: f"check_{n}" for n in result.checks.data_vars})
     ds = xr.merge([result.envelopes, checks], combine_attrs="drop")
+    # the dataset attrs are set below; each variable and coordinate keeps its own units and
+    # long_name (xarray's combine_attrs applies to the variables' attrs too)
+    for source in (result.envelopes, checks):
+        for name in source.variables:
+            ds[name].attrs.update(source[name].attrs)
     if intact is not None:
         for name, da in intact.envelopes.data_vars.items():
             ds[f"intact_{name}"] = (

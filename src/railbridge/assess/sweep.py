@@ -198,7 +198,8 @@ def stack_trains(per_train: dict[str, xr.Dataset]) -> xr.Dataset:
     out = xr.concat(aligned, dim="train", combine_attrs="drop")
     out["train"].attrs.update(units="1", long_name="train")
     out["speed"].attrs.update(units="m/s", long_name="train speed")
-    for name in out.data_vars:
-        src = per_train[labels[0]][name].attrs
-        out[name].attrs.update(src)
+    first = per_train[labels[0]]
+    for name in out.variables:  # variables and coordinates (span, bearing) keep their own
+        if name in first.variables:
+            out[name].attrs.update(first[name].attrs)
     return out

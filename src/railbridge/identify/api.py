@@ -30,6 +30,7 @@ from railbridge.identify.quasistatic import (
 )
 from railbridge.identify.table import F_MAX_HZ, Channel, ModalTable, channel_shapes, modal_table
 from railbridge.params.scenario import Scenario
+from railbridge.solver.setup import refuse_several_trains
 
 __all__ = [
     "F_MIN_HZ",
@@ -145,6 +146,7 @@ def identify(
     ``quasi_static`` False leaves out the displacement and force channels' response to the
     train's weight (:mod:`.quasistatic`; the modal features alone); ``pairs_table``: a
     pair table already built from ``table`` (default: built once per process)."""
+    refuse_several_trains(scenario, "railbridge identify")
     modal = modal_channels(measurement)
     t, y = modal.free_decay()
     weights = channel_weights(modal, y)

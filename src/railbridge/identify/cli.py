@@ -107,7 +107,10 @@ def identify(
             "identify: give MEASUREMENT or --design, not both (a measurement's report has the "
             "map of its own channels; --design maps the channels of --channels)"
         )
+    from railbridge.solver.setup import refuse_several_trains
+
     sc = load_scenario(scenario_path)
+    refuse_several_trains(sc, "railbridge identify")
     if design:
         for line in _design(sc, channels, noise_ratio, None):
             click.echo(line)

@@ -18,6 +18,7 @@ from railbridge.outputs import atomic_path
 from railbridge.params.units import km_per_h
 
 __all__ = [
+    "JSON_VARIABLES",
     "REPORT_FILES",
     "design_lines",
     "identification_json",
@@ -160,7 +161,56 @@ def quasi_static_lines(ident) -> list[str]:
     return lines
 
 
+#: Units and long name of every field of identification.json (its ``variables`` entry,
+#: the CF attributes of a JSON document): ``a.b`` is field b of the table (or of each
+#: record of the list) a.
+JSON_VARIABLES: dict[str, tuple[str, str]] = {
+    "measurement": ("1", "the measurement file"),
+    "channels": ("1", "channels used: variable[span or bearing]"),
+    "verdict": ("1", "intact | damaged | no evidence"),
+    "no_evidence": ("1", "why the record carries no evidence (null: it does)"),
+    "intact": ("1", "true: the intact bridge explains the record"),
+    "p_intact": ("1", "posterior probability of the intact bridge"),
+    "cases": ("1", "damage cases (seed Table 3) in the reported set"),
+    "case_probability": ("1", "posterior probability of each damage case, by case number"),
+    "rate_map": ("1", "most probable damage rate (mu, seed eq 11)"),
+    "rate_interval": ("1", "95 % credible interval of the damage rate"),
+    "modes": ("1", "identified modes of the free vibration"),
+    "modes.frequency_Hz": ("Hz", "natural frequency"),
+    "modes.damping_ratio": ("1", "modal damping ratio"),
+    "modes.frequency_sd_Hz": ("Hz", "standard deviation of the frequency"),
+    "modes.damping_sd": ("1", "standard deviation of the damping ratio"),
+    "modes.energy_share": ("1", "share of the record's energy"),
+    "modes.family": ("1", "mode family matched in the model (e.g. vertical 1)"),
+    "quasi_static": ("1", "the quasi-static features used (null: none)"),
+    "quasi_static.channels": ("1", "channels of the quasi-static features"),
+    "quasi_static.amplitude": ("N | m (by channel)", "feature amplitude per channel"),
+    "quasi_static.amplitude_sd": ("N | m (by channel)", "noise standard deviation"),
+    "quasi_static.predicted_at_verdict": ("N | m (by channel)", "amplitude the verdict predicts"),
+    "two_damages": ("1", "two damaged bearings weighed against one (null: not asked)"),
+    "two_damages.p_two": ("1", "posterior probability of two damaged bearings"),
+    "two_damages.pair": ("1", "the most probable pair of damage cases"),
+    "two_damages.rate_map": ("1", "most probable rate of each of the pair"),
+    "two_damages.rate_interval": ("1", "95 % credible interval of each rate of the pair"),
+    "posterior": ("1", "posterior over (case, rate)"),
+    "posterior.cases": ("1", "damage cases, rows of probability"),
+    "posterior.rates": ("1", "damage rates, columns of probability"),
+    "posterior.probability": ("1", "posterior probability of (case, rate)"),
+    "posterior.intact": ("1", "posterior probability of the intact bridge"),
+    "variables": ("1", "units and long name of every field"),
+}
+
+
 def identification_json(ident) -> dict:
+    """The identification as a JSON document, with the units and long name of every field
+    (``variables``, :data:`JSON_VARIABLES`)."""
+    return {
+        **_identification_fields(ident),
+        "variables": {k: {"units": u, "long_name": n} for k, (u, n) in JSON_VARIABLES.items()},
+    }
+
+
+def _identification_fields(ident) -> dict:
     v = ident.verdict
     return {
         "measurement": str(ident.measurement.path),

@@ -55,7 +55,7 @@ _DOUBLE_TRACK = """
 # the model and contact keys of [train] and, unless they say, its formation and speed.
 [second_track]
 offset_m = -2.5                   # track 2's centre to the right (-y) of the girder axis
-# irregularity_seed = 7           # its own irregularity sample; absent: run.seed + 1
+# irregularity_seed = 7           # its own irregularity sample; absent: derived from run.seed
 
 [[trains]]
 track = 2                         # the train runs on track 2

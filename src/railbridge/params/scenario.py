@@ -16,6 +16,7 @@ from __future__ import annotations
 from enum import StrEnum
 from typing import Annotated, Literal
 
+import numpy as np
 from pydantic import Field, model_validator
 
 from railbridge.params.base import Fraction, NonNegativeFloat, PoissonRatio, PositiveFloat, _Record
@@ -234,8 +235,8 @@ class SecondTrackConfig(_Record):
     It is built as ``[track]`` says (type, rails, fasteners, slab or ballast), centred
     ``offset_m`` from the girder axis (+y to the left), and carries its own irregularity
     sample: the spectrum and wavelength window of ``[irregularity]`` drawn with
-    ``irregularity_seed`` (absent: ``run.seed`` + 1, so that a study over ``run.seed``
-    draws new samples on both tracks), or its own measured profile ``irregularity_file``
+    ``irregularity_seed`` (absent: one derived from ``run.seed``, :attr:`Scenario.
+    second_track_seed`, so that a study over ``run.seed`` draws new samples on both tracks), or its own measured profile ``irregularity_file``
     when ``irregularity.spectrum = "file"``. The defects of ``[[irregularity.defect]]`` lie
     on track 1.
     """
@@ -493,11 +494,17 @@ class Scenario(_Record):
 
     @property
     def second_track_seed(self) -> int | None:
-        """The seed of track 2's irregularity sample (None: no track 2)."""
+        """The seed of track 2's irregularity sample (None: no track 2): its own, or one
+        derived from ``run.seed`` (NumPy's ``SeedSequence`` of (run.seed, 2), 63 bits), so
+        that a sweep over ``run.seed`` never gives track 2 a seed track 1 has in another
+        case (as ``run.seed`` + 1 would)."""
         second = self.second_track
         if second is None:
             return None
-        return self.run.seed + 1 if second.irregularity_seed is None else second.irregularity_seed
+        if second.irregularity_seed is not None:
+            return second.irregularity_seed
+        state = np.random.SeedSequence([self.run.seed, 2]).generate_state(1, np.uint64)[0]
+        return int(state >> np.uint64(1))
 
     @property
     def track_offsets_m(self) -> tuple[float, ...]:

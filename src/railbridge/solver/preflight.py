@@ -99,6 +99,11 @@ def check_irregularity(setup: Setup) -> None:
             f"[irregularity] a profile file or defects need train.model = 'full' (the "
             f"{scenario.train.model.value!r} model has no wheel-rail contact to follow them)"
         )
+    if irr.defect and not any(p.track == 1 for p in setup.passages):
+        raise InputError(
+            "[[irregularity.defect]] lie on track 1, but no train runs on it; allowed: "
+            "defects with a train on track 1 (train.track = 1 or a [[trains]] entry)"
+        )
     if not file:
         return
     passages = setup.passages

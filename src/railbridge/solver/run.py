@@ -25,7 +25,7 @@ import xarray as xr
 
 from railbridge.fem.parts import NodeKind
 from railbridge.indicators import train_verdict_attrs, verdict_attrs, without_not_produced
-from railbridge.irregularity.build import track_irregularity
+from railbridge.irregularity.build import RANDOM_SPECTRA, track_irregularity
 from railbridge.irregularity.samples import IrregularitySample
 from railbridge.modal.craig_bampton import craig_bampton
 from railbridge.params import scenario_from_dict
@@ -34,7 +34,7 @@ from railbridge.results import assemble_result, validity_warnings
 from railbridge.solver.multi_train import joined_history, train_span_times, with_trains
 from railbridge.solver.passage import Passage
 from railbridge.solver.preflight import irregularity_path, preflight
-from railbridge.solver.setup import RunPlan
+from railbridge.solver.setup import Setup
 from railbridge.solver.structural import StructuralNewmark
 from railbridge.solver.trains import RunContext
 from railbridge.structure.model import Structure, build_structure
@@ -46,27 +46,24 @@ __all__ = ["run_scenario", "with_vehicle"]
 _PROGRESS_EVERY = 500
 
 
-def _irregularity(scenario: Scenario, plan: RunPlan, passage: Passage) -> IrregularitySample | None:
-    """The seeded sample, profile file and defects under the whole train's path."""
-    return _track_irregularity(scenario, plan, (passage,), 1)
-
-
-def _track_irregularity(
-    scenario: Scenario, plan: RunPlan, passages: tuple[Passage, ...], track: int
-) -> IrregularitySample | None:
+def _track_irregularity(setup: Setup, track: int) -> IrregularitySample | None:
     """Track ``track``'s irregularity under the paths of the trains that run on it (None:
     smooth, or no train on it): track 1's from ``[irregularity]`` and ``run.seed``, track
     2's with its own seed or profile file (:class:`~railbridge.params.scenario.
-    SecondTrackConfig`)."""
+    SecondTrackConfig`).
+
+    One train (towards +x): the sample covers its own path, 5 m before and 15 m after, as
+    always. Several: it covers every path on the track; a random sample alone is then
+    anchored where train 1's path would start on its own (its default start, not one a
+    meeting point moved), so that moving a meeting point or another train draws the same
+    realisation: the record is periodic and at least four longest wavelengths long
+    (:func:`railbridge.irregularity.samples.generate_sample`), and it is made at least as
+    long as the paths so that no stretch of track is seen twice.
+    """
+    scenario, plan, passages = setup.scenario, setup.plan, setup.passages
     on = [p for p in passages if p.track == track]
     if not on:
         return None
-    if len(on) == 1 and on[0].direction > 0:  # one train towards +x: its own path
-        x0, length = irregularity_path(plan, on[0].axle_offsets_m, on[0].speed_m_per_s)
-    else:  # every train's path on it, with 5 m before and 15 m after as for one
-        ends = [p.path_m(plan.end_time_s) for p in on]
-        lo, hi = min(e[0] for e in ends), max(e[1] for e in ends)
-        x0, length = lo - 5.0, hi - lo + 20.0
     config, seed = scenario.irregularity, scenario.run.seed
     if track == 2:
         second = scenario.second_track
@@ -78,6 +75,20 @@ def _track_irregularity(
             }
         )
         seed = scenario.second_track_seed
+    if len(passages) == 1 and on[0].direction > 0:  # one train towards +x: its own path
+        x0, length = irregularity_path(plan, on[0].axle_offsets_m, on[0].speed_m_per_s)
+    else:
+        ends = [p.path_m(plan.end_time_s) for p in on]
+        lo, hi = min(e[0] for e in ends), max(e[1] for e in ends)
+        x0, length = lo - 5.0, hi - lo + 20.0
+        if config.spectrum in RANDOM_SPECTRA and not config.defect:
+            first = setup.passage
+            default = setup.deck.bridge_start_m - scenario.run.lead_in_length_m
+            fe_start = setup.track_builder.wheel_start_m(scenario.track, setup.deck)
+            if fe_start is not None:
+                default = min(default, fe_start)
+            x0 = default + float(np.min(first.axle_offsets_m)) - 5.0
+            length = max(hi + 15.0 - x0, length)
     return track_irregularity(config, seed=seed, x0_m=x0, length_m=length)
 
 
@@ -188,9 +199,7 @@ def run_scenario(
         observe=observe,
         fe_range_m=structure.full.wheel_range_m,
         n_steps=plan.n_steps,
-        irregularities=tuple(
-            _track_irregularity(scenario, plan, passages, k) for k in range(1, len(geometries) + 1)
-        ),
+        irregularities=tuple(_track_irregularity(setup, k) for k in range(1, len(geometries) + 1)),
         progress=report,
     )
     report(0)  # set-up done

@@ -38,7 +38,16 @@ from railbridge.structure.build import TRACK_BUILDERS
 from railbridge.track.builder import DeckLine, TrackBuilder
 from railbridge.vehicle.catalog import LIBRARY_NAMES, vehicle_kind
 
-__all__ = ["RunPlan", "Setup", "deck_line", "plan_passage", "resolve"]
+__all__ = [
+    "RunPlan",
+    "Setup",
+    "deck_line",
+    "plan_passage",
+    "plan_trains",
+    "refuse_several_trains",
+    "resolve",
+    "train_config",
+]
 
 
 @dataclass(frozen=True)
@@ -226,20 +235,39 @@ def _further_starts(scenario: Scenario, first: Passage, consists, deck: DeckLine
     if late.max() > 1e-12:
         fixed = [k for k, e in enumerate(scenario.trains) if e.start_m is not None]
         if fixed:
-            k = int(np.argmax(late))
+            k = int(np.argmax(late))  # 0: train 1; k ≥ 1: [[trains]] entry k
+            entry = scenario.trains[k - 1] if k > 0 else None
+            how = (
+                f"start_m = {starts[k]:g}"
+                if entry is not None and entry.start_m is not None
+                else f"its meeting point (start {starts[k]:.4g} m)"
+            )
+            where = "[train]" if k == 0 else f"[[trains]] entry {k}"
             raise InputError(
-                f"[[trains]] entry {k}: start_m = {starts[k]:g} puts its leading axle on the "
-                f"{'FE track' if hi > deck.bridge_end_m else 'bridge'} at t = 0; allowed: "
-                f"start_m <= {lo:g} (direction '+x') or >= {hi:g} ('-x')"
+                f"{where}: {how} puts its leading axle on the "
+                f"{'FE track' if hi > deck.bridge_end_m else 'bridge'} at t = 0 while another "
+                f"train has a fixed start_m; allowed: start_m <= {lo:g} (direction '+x') or "
+                f">= {hi:g} ('-x'), or meet_at_m without fixed starts"
             )
         # a meeting the trains cannot reach from clear starts: start them all earlier
         starts = starts - signs * speeds * late.max()
     return starts
 
 
+def _order(a: Passage, b: Passage, t: float) -> int:
+    """+1 if ``a`` runs wholly ahead of ``b`` at ``t`` (both one way), −1 if behind, 0 if
+    they overlap."""
+    ea, eb = a.path_at(t), b.path_at(t)
+    if ea[0] < eb[1] and eb[0] < ea[1]:
+        return 0
+    ahead = ea[0] >= eb[1] if a.direction > 0 else ea[1] <= eb[0]
+    return 1 if ahead else -1
+
+
 def _check_same_track(scenario: Scenario, passages, end_s: float) -> None:
-    """Trains on one track run one way and never overlap (checked at t = 0 and at the end:
-    their gaps change linearly in time)."""
+    """Trains on one track run one way and never overlap: neither at t = 0 nor at the end,
+    and the one ahead stays ahead (their gap changes linearly in time, so a train that
+    would drive through another is ahead at one end and behind at the other)."""
     for i, a in enumerate(passages):
         for j in range(i + 1, len(passages)):
             b = passages[j]
@@ -250,13 +278,19 @@ def _check_same_track(scenario: Scenario, passages, end_s: float) -> None:
                 raise InputError(
                     f"{name} run towards each other; allowed: one direction on one track"
                 )
-            for t in (0.0, end_s):
-                ea, eb = a.path_at(t), b.path_at(t)
-                if ea[0] < eb[1] and eb[0] < ea[1]:
+            start, end = _order(a, b, 0.0), _order(a, b, end_s)
+            for t, order in ((0.0, start), (end_s, end)):
+                if order == 0:
+                    ea, eb = a.path_at(t), b.path_at(t)
                     raise InputError(
                         f"{name} overlap at t = {t:g} s (x = {max(ea[0], eb[0]):.4g} … "
                         f"{min(ea[1], eb[1]):.4g} m); allowed: start_m that keeps them apart"
                     )
+            if start != end:
+                raise InputError(
+                    f"{name}: the one behind catches up with the one ahead before t = "
+                    f"{end_s:g} s; allowed: a slower follower, or a start_m farther behind"
+                )
 
 
 def plan_trains(
@@ -305,6 +339,19 @@ def plan_trains(
     plan = RunPlan(passages[0].start_m, n_steps * run.time_step_s, n_steps, plan.decimate)
     _check_same_track(scenario, passages, plan.end_time_s)
     return tuple(passages), plan
+
+
+def refuse_several_trains(scenario: Scenario, command: str) -> None:
+    """Refuse, for ``command``, a scenario whose train is not one train on track 1 towards
+    +x (``railbridge assess`` and ``identify`` load track 1 with one train; one line)."""
+    train = scenario.train
+    if scenario.trains or train.track_number != 1 or train.direction_sign != 1:
+        raise InputError(
+            f"{command} runs one train on track 1 towards +x; the scenario has "
+            f"{len(scenario.trains)} [[trains]] entries, train.track = {train.track_number}, "
+            f"train.direction = {'+x' if train.direction_sign > 0 else '-x'}; allowed: no "
+            "[[trains]], train.track = 1 and train.direction = '+x' (a [second_track] may stay)"
+        )
 
 
 def resolve(scenario: Scenario) -> Setup:

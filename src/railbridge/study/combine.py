@@ -93,21 +93,25 @@ def combine_study(
 
     coords: dict[str, tuple] = {
         "case": ("case", np.arange(1, len(plan.cases) + 1), {"units": "1", "long_name": "case"}),
-        "case_label": ("case", [c.label for c in plan.cases], {"long_name": "case label"}),
+        "case_label": (
+            "case",
+            [c.label for c in plan.cases],
+            {"units": "1", "long_name": "case label"},
+        ),
         "case_hash": (
             "case",
             [c.hash for c in plan.cases],
-            {"long_name": "sha256 of railbridge version + resolved scenario TOML"},
+            {"units": "1", "long_name": "sha256 of railbridge version + resolved scenario TOML"},
         ),
         "case_status": (
             "case",
             ["ok" if ds is not None else "failed" for ds in per_case],
-            {"long_name": "ok | failed"},
+            {"units": "1", "long_name": "case status: ok | failed"},
         ),
         "case_error": (
             "case",
             [errors.get(c.hash, "") for c in plan.cases],
-            {"long_name": "one-line error of a failed case"},
+            {"units": "1", "long_name": "one-line error of a failed case"},
         ),
     }
     for path in plan.spec.varied_paths():
@@ -169,7 +173,42 @@ def _coordinate_attrs(path: str) -> dict[str, str]:
         what = "damage case (seed Table 3)" if path == "damage.case" else "damage rate"
         return {"units": "1", "long_name": f"{what}, study key {path}"}
     # every scenario key carries its SI unit in its name (DESIGN §5)
-    return {"long_name": f"scenario key {path} (unit in the key name)"}
+    return {"units": key_units(path), "long_name": f"scenario key {path}"}
+
+
+#: The unit a scenario key's name ends with (DESIGN §5), longest suffix first; a key without
+#: one is a count, a ratio or a label ("1").
+_KEY_UNITS = (
+    ("_N_m_per_rad", "N m rad-1"),
+    ("_N_s_per_m", "N s m-1"),
+    ("_rad_per_s", "rad s-1"),
+    ("_kg_per_m3", "kg m-3"),
+    ("_km_per_h", "km h-1"),
+    ("_N_per_m", "N m-1"),
+    ("_kg_per_m", "kg m-1"),
+    ("_m_per_s", "m s-1"),
+    ("_N23", "m N-2/3"),
+    ("_kg_m2", "kg m2"),
+    ("_per_m", "m-1"),
+    ("_deg", "degree"),
+    ("_rad", "rad"),
+    ("_kg", "kg"),
+    ("_Pa", "Pa"),
+    ("_Hz", "Hz"),
+    ("_m4", "m4"),
+    ("_m3", "m3"),
+    ("_m2", "m2"),
+    ("_J", "J"),
+    ("_N", "N"),
+    ("_m", "m"),
+    ("_s", "s"),
+)
+
+
+def key_units(path: str) -> str:
+    """The units of scenario key ``path`` from its name (``train.speed_km_per_h``: km/h)."""
+    key = path.rsplit(".", 1)[-1]
+    return next((units for suffix, units in _KEY_UNITS if key.endswith(suffix)), "1")
 
 
 def write_combined(ds: xr.Dataset, path: str | Path) -> Path:

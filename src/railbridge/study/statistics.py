@@ -94,7 +94,7 @@ def cell_statistics(ds: xr.Dataset, params: list[str], variables: list[str]) -> 
     cells, cell = cell_keys(ds, params)
     seed = ds[SEED_COORD].values
     others = [p for p in params if p != SEED_COORD]
-    coords = {p: ("cell", [c[i] for c in cells]) for i, p in enumerate(others)}
+    coords = {p: ("cell", [c[i] for c in cells], dict(ds[p].attrs)) for i, p in enumerate(others)}
     ok = ds.case_status.values == "ok" if "case_status" in ds else np.ones(seed.size, bool)
     finished, seeds = _by_cell(ok.astype(float), cell, seed)
     out = xr.Dataset(
@@ -106,7 +106,11 @@ def cell_statistics(ds: xr.Dataset, params: list[str], variables: list[str]) -> 
             )
         },
         coords={
-            "cell": np.arange(len(cells)),
+            "cell": (
+                "cell",
+                np.arange(len(cells)),
+                {"units": "1", "long_name": "study cell: one value of every non-seed parameter"},
+            ),
             **coords,
             "seed": ("seed", seeds, {"units": "1", "long_name": "seed"}),
         },

@@ -129,7 +129,11 @@ def vehicle_modes(
                 frequency,
                 {"units": "Hz", "long_name": "undamped natural frequency"},
             ),
-            "description": ("mode", np.array(descriptions, dtype=str), {"long_name": "mode"}),
+            "description": (
+                "mode",
+                np.array(descriptions, dtype=str),
+                {"units": "1", "long_name": "mode description"},
+            ),
             "shape": (
                 ("mode", "dof"),
                 shapes.T,
@@ -141,7 +145,10 @@ def vehicle_modes(
                 {"units": "1", "long_name": "kinetic-energy fraction of each DOF"},
             ),
         },
-        coords={"mode": np.arange(1, n + 1), "dof": labels},
+        coords={
+            "mode": ("mode", np.arange(1, n + 1), {"units": "1", "long_name": "mode number"}),
+            "dof": ("dof", labels, {"units": "1", "long_name": "vehicle DOF: body.motion"}),
+        },
         attrs={
             "vehicle": vehicle.name,
             "clamp": clamp.value,

@@ -222,3 +222,67 @@ def test_every_trains_time_step_is_checked():
     data["trains"] = [{"track": 2, "direction": "-x", "speed_km_per_h": 500.0}]
     with pytest.raises(InputError, match="at 500 km/h"):
         preflight(scenario_from_dict(data))
+
+
+def test_a_follower_that_would_drive_through_the_train_ahead_is_refused():
+    """Same track, same way: a fast follower that catches up within the run is refused,
+    though the two trains are apart at t = 0 and at the end (it has passed through)."""
+    data = {
+        **FULL,
+        "train": {"n_cars": 1, "speed_km_per_h": 60.0},
+        "trains": [{"track": 1, "direction": "+x", "speed_km_per_h": 350.0, "start_m": -300.0}],
+    }
+    with pytest.raises(InputError, match="catches up"):
+        resolve(scenario_from_dict(data))
+
+
+def test_defects_need_a_train_on_track_1():
+    from railbridge.solver.preflight import preflight
+
+    defect = {"kind": "dip", "wavelength_m": 1.0, "depth_m": 1e-3, "position_m": 10.0}
+    data = {**FULL, "train": {"n_cars": 1, "track": 2}, "irregularity": {"defect": [defect]}}
+    with pytest.raises(InputError, match="no train runs on it"):
+        preflight(scenario_from_dict(data))
+
+
+@pytest.mark.parametrize("command", ["assess", "identify"])
+def test_assess_and_identify_refuse_several_trains(command, tmp_path):
+    """They load track 1 with one train: a scenario with [[trains]] (or train 1 elsewhere)
+    is refused in one line before anything is written."""
+    from click.testing import CliRunner
+
+    from railbridge.cli import main
+
+    path = tmp_path / "s.toml"
+    path.write_text(
+        "schema_version = 1\n[second_track]\noffset_m = -2.5\n[[trains]]\ntrack = 2\n"
+        'direction = "-x"\n'
+    )
+    args = {
+        "assess": ["assess", str(path), "-o", str(tmp_path / "out"), "-q"],
+        "identify": ["identify", "--design", "--scenario", str(path)],
+    }[command]
+    r = CliRunner().invoke(main, args)
+    assert r.exit_code == 2 and "one train on track 1 towards +x" in r.output, r.output
+    assert not (tmp_path / "out").exists()
+
+
+def test_moving_the_meeting_point_keeps_each_tracks_sample():
+    """Several trains: each track's random sample is anchored at train 1's own start, so a
+    sweep over the meeting point compares the same track (the record is periodic)."""
+    from railbridge.solver.run import _track_irregularity
+
+    x = np.linspace(-20.0, 60.0, 801)
+    samples = []
+    for meet in (4.0, 16.3):
+        data = {
+            **FULL,
+            "irregularity": {"spectrum": "chinese_ballastless"},
+            "trains": [{"track": 2, "direction": "-x", "meet_at_m": meet}],
+        }
+        setup = resolve(scenario_from_dict(data))
+        samples.append([_track_irregularity(setup, k).at(x)[0] for k in (1, 2)])
+    assert resolve(scenario_from_dict(data)).passages[0].start_m == -20.0
+    for k in (0, 1):
+        np.testing.assert_array_equal(samples[0][k], samples[1][k])
+    assert not np.allclose(samples[0][0], samples[0][1])  # the tracks' own samples
