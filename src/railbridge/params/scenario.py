@@ -235,10 +235,11 @@ class SecondTrackConfig(_Record):
     It is built as ``[track]`` says (type, rails, fasteners, slab or ballast), centred
     ``offset_m`` from the girder axis (+y to the left), and carries its own irregularity
     sample: the spectrum and wavelength window of ``[irregularity]`` drawn with
-    ``irregularity_seed`` (absent: one derived from ``run.seed``, :attr:`Scenario.
-    second_track_seed`, so that a study over ``run.seed`` draws new samples on both tracks), or its own measured profile ``irregularity_file``
-    when ``irregularity.spectrum = "file"``. The defects of ``[[irregularity.defect]]`` lie
-    on track 1.
+    ``irregularity_seed`` (absent: one derived from ``run.seed``,
+    :attr:`Scenario.second_track_seed`, so that a study over ``run.seed`` draws new samples
+    on both tracks), or its own measured profile ``irregularity_file`` when
+    ``irregularity.spectrum = "file"``. The defects of ``[[irregularity.defect]]`` lie on
+    track 1.
     """
 
     offset_m: float

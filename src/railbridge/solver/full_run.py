@@ -473,17 +473,9 @@ def simulate_full_trains(
     state = NewmarkState(np.zeros(n), np.zeros(n), np.zeros(n))
     for step in range(1, first.n_steps + 1):
         t = step * dt
-        # 1–2. explicit predictions; the structure under the previous forces (one solve)
-        load = integrator.history_load(state)
-        for loop in loops:
-            load = load + loop.load(integrator, t)
-        u0 = integrator.solve(load)
-        # 3–4. contact forces; 5. the exact structural update, Newmark, supports, vehicles
-        u_new = u0
-        for loop in loops:
-            u_new = u_new + loop.contact(integrator, u0, state)
-        state = integrator.finish(state, u_new)
-        for k, loop in enumerate(loops):
+        # 1–2. predictions, the one solve; 3–4. contact forces; 5. the exact update
+        state = integrator.coupled_step(state, loops, t)
+        for k, loop in enumerate(loops):  # 5. supports, vehicles, records
             loop.finish(integrator, step, t, state if k == 0 else None)
         if progress is not None:
             progress(step)

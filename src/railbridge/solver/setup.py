@@ -68,11 +68,15 @@ class Setup:
     train_model: TrainModelEntry
     track_builder: type[TrackBuilder]
     deck: DeckLine
-    passage: Passage
+    #: every train's passage: train 1's, then the ``[[trains]]`` entries
+    passages: tuple[Passage, ...]
     bearings: BearingSet
     plan: RunPlan
-    #: every train's passage, train 1 (``passage``) first, then the ``[[trains]]`` entries
-    passages: tuple[Passage, ...]
+
+    @property
+    def passage(self) -> Passage:
+        """Train 1's passage."""
+        return self.passages[0]
 
     @property
     def n_tracks(self) -> int:
@@ -378,4 +382,4 @@ def resolve(scenario: Scenario) -> Setup:
         passage.speed_m_per_s,
         passage.car_length_m,
     )
-    return Setup(scenario, entry, track, deck, passage, bearings, plan, passages)
+    return Setup(scenario, entry, track, deck, passages, bearings, plan)

@@ -119,12 +119,12 @@ class _SimpleLoop:
         self.half = np.full((n_ax, 2), 0.5)
         self.zeros = np.zeros((n_ax, 2))
 
-    def load(self, t: float, n: int) -> NDArray:
+    def load(self, integrator: StructuralNewmark, t: float) -> NDArray:
         """The previous forces at the new positions; the load on the structure is downward."""
         tr = self.train
         x = tr.front_start_m + tr.velocity_m_per_s * t + self.offsets * np.sign(tr.velocity_m_per_s)
         self.rows = tr.geometry.rows(x)
-        return self.rows.scatter(-self.half * self.p_prev[:, None], self.zeros, n)
+        return self.rows.scatter(-self.half * self.p_prev[:, None], self.zeros, integrator.n_dofs)
 
     def contact(self, integrator, u0: NDArray, state: NewmarkState) -> NDArray:
         """The axles' forces at t_{n+1}; the structure's response to their change."""
@@ -183,15 +183,8 @@ def simulate_simple_trains(
     loops = [_SimpleLoop(train, n_rec) for train in trains]
     for step in range(1, n_steps + 1):
         t = step * dt
-        history = integrator.history_load(state)
-        for loop in loops:
-            history = history + loop.load(t, n)
-        u0 = integrator.solve(history)
-        u_new = u0
-        for loop in loops:
-            u_new = u_new + loop.contact(integrator, u0, state)
-        state = integrator.finish(state, u_new)
-        if not np.isfinite(u_new).all():
+        state = integrator.coupled_step(state, loops, t)
+        if not np.isfinite(state.u).all():
             raise NumericalError(
                 "non-finite response in the simple-vehicle run", time_s=t, step=step
             )

@@ -12,7 +12,9 @@ CHOLMOD) and every step costs one pair of triangular solves plus two sparse mat-
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Protocol
 
 import numpy as np
 import scipy.sparse as sp
@@ -22,7 +24,7 @@ from numpy.typing import ArrayLike, NDArray
 from railbridge.fem.factor import factor_spd
 from railbridge.solver.kernels import flushed_copy, newmark_finish, newmark_history
 
-__all__ = ["NewmarkState", "StructuralNewmark", "observation_rows"]
+__all__ = ["CoupledLoop", "NewmarkState", "StructuralNewmark", "observation_rows"]
 
 _FLUSH = 1e-150
 
@@ -34,6 +36,19 @@ class NewmarkState:
     u: NDArray
     v: NDArray
     a: NDArray
+
+
+class CoupledLoop(Protocol):
+    """One train's share of a coupled step (:meth:`StructuralNewmark.coupled_step`)."""
+
+    def load(self, integrator: StructuralNewmark, t: float) -> NDArray:
+        """Its explicit predictions to t, and its previous forces at the new positions as a
+        nodal load."""
+        ...
+
+    def contact(self, integrator: StructuralNewmark, u0: NDArray, state: NewmarkState) -> NDArray:
+        """Its contact forces at t from the structure ``u0``; K_eff⁻¹ of their change."""
+        ...
 
 
 class StructuralNewmark:
@@ -150,6 +165,20 @@ class StructuralNewmark:
     def step(self, state: NewmarkState, load_next: NDArray) -> NewmarkState:
         """One step under the external load at the new time."""
         return self.finish(state, self.solve(load_next + self.history_load(state)))
+
+    def coupled_step(self, state: NewmarkState, loops: Sequence[CoupledLoop], t: float):
+        """One step of the structure shared by several trains (DESIGN §3.7; the coupled
+        kernels' steps 2 and 5): the one solve under the history and every loop's load at
+        t, then the exact update by every loop's response to its force change. Returns the
+        new state; each loop keeps what it needs of the step for its own finish."""
+        load = self.history_load(state)
+        for loop in loops:
+            load = load + loop.load(self, t)
+        u0 = self.solve(load)
+        u_new = u0
+        for loop in loops:
+            u_new = u_new + loop.contact(self, u0, state)
+        return self.finish(state, u_new)
 
     def initial_acceleration(self, u: NDArray, v: NDArray, load: NDArray) -> NDArray:
         """a₀ from the equation of motion, M a = f − C v − K u (one extra factorisation)."""

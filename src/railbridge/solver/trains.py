@@ -109,11 +109,6 @@ class RunContext:
     irregularities: tuple[IrregularitySample | None, ...]
     progress: Callable[[int], None] | None
 
-    @property
-    def geometry(self) -> TrackGeometry:
-        """Track 1's contact lines."""
-        return self.geometries[0]
-
     def track_of(self, part: TrainPart) -> tuple[TrackGeometry, IrregularitySample | None]:
         """The contact lines and the irregularity of the track ``part`` runs on."""
         k = part.passage.track - 1
