@@ -79,9 +79,9 @@ def plot_result(ds: xr.Dataset, out_dir: Path) -> list[Path]:
 
     fig = Figure(figsize=(12, 4), layout="constrained")
     axes = fig.subplots(1, 2)
-    for car in ds.car.values:
-        axes[0].plot(t, ds.carbody_vertical_acceleration.sel(car=car), lw=0.6, label=f"car {car}")
-        axes[1].plot(t, ds.carbody_lateral_acceleration.sel(car=car), lw=0.6, label=f"car {car}")
+    for car, label in zip(ds.car.values, _car_labels(ds), strict=True):
+        axes[0].plot(t, ds.carbody_vertical_acceleration.sel(car=car), lw=0.6, label=label)
+        axes[1].plot(t, ds.carbody_lateral_acceleration.sel(car=car), lw=0.6, label=label)
     for ax, label in zip(axes, ("vertical [m/s²]", "lateral [m/s²]"), strict=True):
         ax.set_xlabel("time [s]")
         ax.set_ylabel(f"carbody acceleration, {label}")
@@ -90,3 +90,16 @@ def plot_result(ds: xr.Dataset, out_dir: Path) -> list[Path]:
     fig.suptitle("Carbody accelerations above the front bogie")
     paths.append(save_figure(fig, out_dir / "carbody_accelerations.png"))
     return paths
+
+
+def _car_labels(ds) -> list[str]:
+    """``car k``; in a run of several trains ``train j car k``, k counted within the train
+    (the ``car`` coordinate numbers the cars on through the trains)."""
+    if "car_train" not in ds.coords:
+        return [f"car {car}" for car in ds.car.values]
+    trains = ds.car_train.values
+    first = {int(j): int(ds.car.values[trains == j].min()) for j in set(trains.tolist())}
+    return [
+        f"train {int(j)} car {int(car) - first[int(j)] + 1}"
+        for car, j in zip(ds.car.values, trains, strict=True)
+    ]

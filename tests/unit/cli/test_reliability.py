@@ -198,6 +198,11 @@ MATRIX = [
         {"s.toml": _toml('[second_track]\noffset_m = -2.5\n[[trains]]\ntrack = 2\n'
                          'direction = "-x"\nmeet_at_m = 50.0\n')},
         ("run", "{tmp}/s.toml", "-o", "{tmp}/o.nc"), 2, "meet_at_m = 50 is off the bridge"),
+    Row("follower-catches-up", "28.4", "a fast train behind a slow one on one track",
+        {"s.toml": _toml('[train]\nn_cars = 1\nspeed_km_per_h = 60.0\n[[trains]]\ntrack = 1\n'
+                         'direction = "+x"\nn_cars = 1\nspeed_km_per_h = 350.0\n'
+                         'start_m = -300.0\n')},
+        ("run", "{tmp}/s.toml", "-o", "{tmp}/o.nc"), 2, "catches up with the one ahead"),
     Row("identify-design-and-measurement", "25.11", "`identify MEAS.nc --design`",
         {"m.nc": "MEAS:{}"}, ("identify", "{tmp}/m.nc", "--design"), 2,
         "give MEASUREMENT or --design, not both"),
