@@ -151,6 +151,14 @@ def _consist(scenario: Scenario, entry: TrainModelEntry, k: int = 0) -> Consist:
         raise InputError(f"{where} vehicle {_shown(cfg.vehicle)!r}: {exc}") from None
 
 
+def _travel_m(deck: DeckLine, length_m: float, start_m: float, direction: int) -> float:
+    """How far a train of ``length_m`` whose leading axle starts at ``start_m`` travels
+    until its last axle has left the bridge, towards +x (``direction`` 1) or −x."""
+    if direction > 0:
+        return deck.bridge_end_m + length_m - start_m
+    return start_m + length_m - deck.bridge_start_m
+
+
 def plan_passage(
     scenario: Scenario, consist: Consist, track: type[TrackBuilder], deck: DeckLine
 ) -> tuple[Passage, RunPlan]:
@@ -161,7 +169,7 @@ def plan_passage(
     fe_start = track.wheel_start_m(scenario.track, deck)
     if fe_start is not None:
         start = min(start, fe_start)
-    travel = deck.bridge_end_m + (-float(consist.axle_offsets_m.min())) - start
+    travel = _travel_m(deck, -float(consist.axle_offsets_m.min()), start, 1)
     if cfg.direction_sign < 0:  # the mirror image: its lead-in beyond the bridge end
         start = deck.bridge_end_m + (deck.bridge_start_m - start)
     passage = Passage(
@@ -206,12 +214,12 @@ def _clear_zone(scenario: Scenario, track: type[TrackBuilder], deck: DeckLine):
     return lo, deck.bridge_end_m + (deck.bridge_start_m - lo)  # the FE approach is symmetric
 
 
-def _further_starts(scenario: Scenario, first: Passage, consists, deck: DeckLine, zone):
+def _further_starts(scenario: Scenario, first: Passage, deck: DeckLine, zone):
     """x of each further train's leading axle at t = 0 and train 1's (module docstring of
     :func:`plan_trains`)."""
     s1, v1, d1 = first.start_m, first.speed_m_per_s, first.direction
     starts = []
-    for k, (entry, _) in enumerate(zip(scenario.trains, consists, strict=True)):
+    for k, entry in enumerate(scenario.trains):
         key = f"[[trains]] entry {k + 1}"
         d, v = entry.direction.sign, entry.speed_m_per_s
         if entry.start_m is not None:
@@ -314,17 +322,14 @@ def plan_trains(
         return (first,), plan
 
     zone = _clear_zone(scenario, track, deck)
-    starts = _further_starts(scenario, first, consists, deck, zone)
+    starts = _further_starts(scenario, first, deck, zone)
     entries = [None, *scenario.trains]
     passages = []
     all_consists = [first.consist, *consists]
     for k, (entry, consist, start) in enumerate(zip(entries, all_consists, starts, strict=True)):
         cfg = train_config(scenario, k)
         d = first.direction if entry is None else entry.direction.sign
-        length = -float(consist.axle_offsets_m.min())
-        travel = (
-            deck.bridge_end_m + length - start if d > 0 else start + length - deck.bridge_start_m
-        )
+        travel = _travel_m(deck, -float(consist.axle_offsets_m.min()), start, d)
         passages.append(
             Passage(
                 consist=consist,

@@ -101,6 +101,8 @@ class _SimpleLoop:
         self.train = train
         self.sprung = train.sprung_mass_kg is not None
         self.offsets = np.asarray(train.axle_offsets_m, dtype=float)
+        # behind the leading axle in the travel direction (a −x train's lie at larger x)
+        self.signed_offsets = self.offsets * np.sign(train.velocity_m_per_s)
         n_ax = self.offsets.size
         if self.sprung:
             self.mass = np.broadcast_to(np.asarray(train.sprung_mass_kg, float), (n_ax,))
@@ -122,7 +124,7 @@ class _SimpleLoop:
     def load(self, integrator: StructuralNewmark, t: float) -> NDArray:
         """The previous forces at the new positions; the load on the structure is downward."""
         tr = self.train
-        x = tr.front_start_m + tr.velocity_m_per_s * t + self.offsets * np.sign(tr.velocity_m_per_s)
+        x = tr.front_start_m + tr.velocity_m_per_s * t + self.signed_offsets
         self.rows = tr.geometry.rows(x)
         return self.rows.scatter(-self.half * self.p_prev[:, None], self.zeros, integrator.n_dofs)
 

@@ -264,11 +264,11 @@ def _full_setup(part: TrainPart, ctx: RunContext) -> FullRunSetup:
 def _simulate_full(parts: list[TrainPart], ctx: RunContext) -> list[RunHistory]:
     trains = [(ctx.track_of(part)[0], _full_setup(part, ctx)) for part in parts]
     hists = simulate_full_trains(ctx.integrator, trains, ctx.progress)
+    first = hists[0]  # the observed structure is the first train's record
     out = []
     for part, hist in zip(parts, hists, strict=True):
         train = part.vehicle
         n_t = hist.time_s.size
-        first = hists[0]  # the observed structure is the first train's record
         out.append(
             RunHistory(
                 time_s=hist.time_s,

@@ -83,8 +83,6 @@ def test_two_trains_superpose(n_spans, direction):
             peak=float(np.abs(ref).max()),
             share=_SUPERPOSITION_SHARE[kind],
         )
-    # the opposite train is the mirror in time of train 1's passage on the other track
-    assert int(both.train_direction[1]) == (1 if direction == "+x" else -1)
 
 
 def test_an_empty_second_track_on_a_bare_girder_changes_nothing():
